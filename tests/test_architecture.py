@@ -27,11 +27,12 @@ LAYERS = {
     "equations": 1,
     "fitting": 2,
     "models": 3,
-    "iotools": 4,
-    "ui": 5,
-    "cli": 6,
-    "_compat": 7,  # the old import paths, answered on demand
-    "__init__": 7,  # the public API
+    "analysis": 4,
+    "iotools": 5,
+    "ui": 6,
+    "cli": 7,
+    "_compat": 8,  # the old import paths, answered on demand
+    "__init__": 8,  # the public API
 }
 
 #: Where a function-level import of a trackcalc module is allowed (start-up time).

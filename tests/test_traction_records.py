@@ -216,9 +216,29 @@ def test_a_35000_row_file_reads_quickly(tmp_path):
 def test_the_shipped_sample(tmp_path):
     rec = read_traction_records(sample_records("traction"))
     assert any("SYNTHETIC" in c for c in rec.comments)
-    assert rec.tests == ["run1", "run2"]
-    assert len(rec) == 80  # 2 x 40 slips, less the NaN, plus the kept duplicate
-    assert {k: len(v) for k, v in rec.excluded.items()} == {"missing drawbar_pull": 1,
-                                                           "negative slip": 1}
-    assert {k: len(v) for k, v in rec.flagged.items()} == {"duplicated cells": 1}
+    assert rec.tests == ["run1", "run2", "run3"]
+    assert len(rec) == 121  # 3 x 40 slips plus the kept duplicate
+    assert {k: len(v) for k, v in rec.excluded.items()} == {"negative slip": 1}
+    assert {k: len(v) for k, v in rec.flagged.items()} == {"missing drawbar_pull": 1,
+                                                          "duplicated cells": 1}
+    # the row without a drawbar pull keeps its tractive effort
+    lost = rec.line == rec.flagged["missing drawbar_pull"][0]
+    assert np.isnan(rec.drawbar_pull[lost]).all() and np.isfinite(rec.tractive_effort[lost]).all()
+    assert np.isfinite(rec.tractive_effort).all()
+    assert sorted(set(rec.weight.tolist())) == [24e3, 30e3]
     assert rec.slip.min() >= 0.01 and rec.slip.max() <= 0.40
+
+
+def test_a_row_lacking_one_force_is_kept_for_the_other(tmp_path):
+    path = write(tmp_path, "slip,drawbar_pull_kN,tractive_effort_kN\n"
+                           "0.1,5.0,6.0\n"       # 2 both
+                           "0.2,nan,7.0\n"       # 3 no pull: kept for the effort
+                           "0.3,6.0,x\n"         # 4 effort not a number: kept for the pull
+                           "0.4,,\n")            # 5 neither: excluded
+    rec = read_traction_records(path)
+    assert rec.line.tolist() == [2, 3, 4]
+    assert rec.excluded == {"missing drawbar_pull and missing tractive_effort": [5]}
+    assert rec.flagged == {"missing drawbar_pull": [3], "non-numeric tractive_effort": [4]}
+    assert rec.drawbar_pull[1] != rec.drawbar_pull[1]  # NaN
+    assert rec.tractive_effort.tolist()[:2] == [6000.0, 7000.0]
+    assert "kept 1 row with missing drawbar_pull (line 3)" in rec.report()

@@ -93,6 +93,7 @@ __all__ = [
     "fit_coulomb_line",
     "fit_shear_joint",
     "fit_shear",
+    "fit_statistics",
 ]
 
 #: Range of the exponent n in Wong (2008) Table 2.3 (heavy clay 0.11 ... snow 1.6);
@@ -233,6 +234,16 @@ class FitResult:
         """Estimates by name, SI units."""
         return {n: float(v) for n, v in zip(self.names, self.estimates, strict=True)}
 
+    @property
+    def correlation(self) -> np.ndarray:
+        """Correlation matrix of the estimates, C_ij / sqrt(C_ii C_jj) [-].
+
+        NaN where the fit has no standard errors.
+        """
+        se = self.standard_errors
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return self.covariance / np.outer(se, se)
+
     def standard_error(self, name: str) -> float:
         """Standard error of one parameter, SI units."""
         return float(self.standard_errors[self._index(name)])
@@ -302,9 +313,10 @@ class FitResult:
             head += f", {self.label}"
         head += f": {self.n_points} points, {self.dof} degrees of freedom"
         pct = f"{100 * self.confidence:g} % interval"
-        lines = [head, f"  {'parameter':<10}{'estimate':>14}{'std. error':>13}  {pct:<29}unit"]
+        wn = max([10] + [len(n) + 1 for n in self.names])
+        lines = [head, f"  {'parameter':<{wn}}{'estimate':>14}{'std. error':>13}  {pct:<29}unit"]
         for name, est, se, lo, hi, unit in self.rows():
-            lines.append(f"  {name:<10}{est:>14.6g}{se:>13.4g}  "
+            lines.append(f"  {name:<{wn}}{est:>14.6g}{se:>13.4g}  "
                          f"{'[' + format(lo, '.6g') + ', ' + format(hi, '.6g') + ']':<29}{unit}")
         shown, scale = _display(_OBSERVED.get(self.observed_unit), self.observed_unit)
         r2 = f"R² = {self.r_squared:.6f}, " if np.isfinite(self.r_squared) else ""
@@ -326,10 +338,17 @@ def _prefix(label):
     return f"{label}: " if label else ""
 
 
-def _statistics(model, names, units, x, jac_nat, observed, fitted, confidence, label,
-                messages, observed_unit, ssr_weighted=None, soil=None, predict=None,
-                gradient=None, log_interval=(), post=None):
+def fit_statistics(model, names, units, x, jac_nat, observed, fitted, confidence, label,
+                   messages, observed_unit, ssr_weighted=None, soil=None, predict=None,
+                   gradient=None, log_interval=(), post=None):
     """Assemble a FitResult from a solution and the Jacobian of the model there.
+
+    Every least-squares fit of trackcalc reports through this one function
+    (the bevameter fits here, the traction calibration of
+    :mod:`trackcalc.analysis.calibrate`): standard errors
+    sqrt(diag(s^2 (J^T J)^-1)) with
+    s^2 = SS_res/(N - m), Student-t intervals with N - m degrees of
+    freedom, R² and RMSE of ``observed`` against ``fitted``.
 
     ``jac_nat`` is the Jacobian of the (weighted) residual problem with
     respect to the natural parameters ``x``; ``ssr_weighted`` the sum of
@@ -564,7 +583,7 @@ def fit_pressure_sinkage(sinkage, pressure, method="nls", n=None, confidence=0.9
         zn = z**n
         k = float(zn @ p / (zn @ zn))
         fitted = _plate_curve((k, n), z)
-        return _statistics(
+        return fit_statistics(
             f"p = k z^n with n = {n:.6g} fixed (eq. 2.1)", ("k",), ("N/m^(n+2)",), [k],
             zn[:, None], p, fitted, confidence, label, messages, "Pa",
             predict=lambda x, s: _plate_curve((x[0], n), s),
@@ -590,7 +609,7 @@ def fit_pressure_sinkage(sinkage, pressure, method="nls", n=None, confidence=0.9
         _check_n(n0, label, messages)
         # covariance of (ln k, n), carried to (k, n) by the delta method
         jac = a * np.array([1.0 / k0, 1.0])  # d/dk of ln k is 1/k
-        return _statistics(
+        return fit_statistics(
             "p = k z^n, Wong's weighted log-linear fit (eq. 2.1)", ("k", "n"),
             ("N/m^(n+2)", "-"), [k0, n0], jac, p, fitted, confidence, label, messages, "Pa",
             ssr_weighted=ssr_w, predict=_plate_curve, gradient=_plate_gradient,
@@ -600,7 +619,7 @@ def fit_pressure_sinkage(sinkage, pressure, method="nls", n=None, confidence=0.9
     x = _least_squares(lambda x: _plate_curve(x, z), lambda x: _plate_gradient(x, z),
                        [k0, n0], [True, True], p, f"{_prefix(label)}p = k z^n")
     _check_n(x[1], label, messages)
-    return _statistics(
+    return fit_statistics(
         "p = k z^n, nonlinear least squares (eq. 2.1)", ("k", "n"), ("N/m^(n+2)", "-"), x,
         _plate_gradient(x, z), p, _plate_curve(x, z), confidence, label, messages, "Pa",
         predict=_plate_curve, gradient=_plate_gradient)
@@ -785,7 +804,7 @@ def fit_bekker(sinkage, pressure, width, confidence=0.95, label=""):
                         "as fitted, not clipped)")
     _check_n(x[2], label, messages)
     soil = {"k_c": float(x[0]), "k_phi": float(x[1]), "n": float(x[2])}
-    return _statistics(
+    return fit_statistics(
         "p = (k_c/b + k_phi) z^n, joint nonlinear least squares (eq. 2.1)",
         ("k_c", "k_phi", "n"), ("N/m^(n+1)", "N/m^(n+2)", "-"), x, _bekker_gradient(x, z, b),
         p, _bekker_curve(x, z, b), confidence, label, messages, "Pa", soil=soil,
@@ -1060,7 +1079,7 @@ def fit_shear_curve(displacement, shear_stress, confidence=0.95, label=""):
     x0 = [t[best] if t[best] != 0 else max(abs(tau).max(), 1.0), grid[best]]
     x = _least_squares(lambda x: _curve(x, j), lambda x: _curve_gradient(x, j), x0,
                        [False, True], tau, f"{_prefix(label)}tau = tau_max (1 - exp(-j/K))")
-    return _statistics(
+    return fit_statistics(
         "tau = tau_max (1 - exp(-j/K)) (eqs. 2.6, 4.2)", ("tau_max", "K"), ("Pa", "m"), x,
         _curve_gradient(x, j), tau, _curve(x, j), confidence, label, [], "Pa",
         predict=_curve, gradient=_curve_gradient,
@@ -1166,7 +1185,7 @@ def fit_coulomb_line(normal_pressure, peak_stress, surface="rubber", confidence=
     _check_line(names, x, label, messages)
     what = "soil on soil" if surface == "steel" else "rubber on soil"
     eq = "eq. 2.11" if surface == "steel" else "eq. 4.1"
-    return _statistics(
+    return fit_statistics(
         f"{names[0]} + p tan {names[1]} through the peaks, {what} ({eq})", names, ("Pa", "deg"),
         x, _line_gradient(x, p), tau, _line(x, p), confidence, label, messages, "Pa",
         soil=dict(zip(names, map(float, x), strict=True)), predict=_line,
@@ -1284,7 +1303,7 @@ def fit_shear_joint(normal_pressure, displacement, shear_stress, surface="rubber
     if surface == "rubber":
         soil["K"] = float(x[2])
     what = "soil on soil (eqs. 2.6, 2.11)" if surface == "steel" else "rubber on soil (eq. 4.2)"
-    return _statistics(
+    return fit_statistics(
         f"tau = ({names[0]} + p tan {names[1]})(1 - exp(-j/K)), joint, {what}", names + ("K",),
         ("Pa", "deg", "m"), x, _joint_gradient(x, p, j), tau, _joint(x, p, j), confidence,
         label, messages, "Pa", soil=soil, predict=_joint, gradient=_joint_gradient,
@@ -1341,7 +1360,7 @@ def _mean_K(values, confidence, label):
         messages.append(f"{_prefix(label)}one record: the mean K has no standard error")
     mean = float(v.mean())
     ones = np.ones((v.size, 1))
-    result = _statistics("K, mean of the records (eqs. 2.6, 4.2)", ("K",), ("m",), [mean], ones,
+    result = fit_statistics("K, mean of the records (eqs. 2.6, 4.2)", ("K",), ("m",), [mean], ones,
                          v, np.full(v.size, mean), confidence, label, messages, "m")
     return dataclasses.replace(result, r_squared=np.nan)  # a mean explains no variance
 

@@ -61,7 +61,8 @@ class TractionRecords:
         slip i, a fraction in [0, 1] [-]
     forces : dict of str to ndarray
         the measured forces by quantity name (``"drawbar_pull"``,
-        ``"tractive_effort"``), as in the file: vehicle totals or per track [N]
+        ``"tractive_effort"``), as in the file: vehicle totals or per track;
+        NaN where a kept row lacks that force (it has another) [N]
     per_track : dict of str to bool
         for each quantity of ``forces``: the values are per track [-]
     line : ndarray of int
@@ -354,22 +355,25 @@ def read_traction_records(path, duplicates="keep") -> TractionRecords:
 
     At least one force column is needed.  Other columns are ignored.  A row
     is excluded, and reported by kind with its line, for an empty, NaN,
-    infinite or non-numeric slip or force, or a slip below 0 (braking, a
-    sensor offset) or above 1; an unusable optional cell becomes NaN and is
-    flagged.  Per-track forces are kept per track (``per_track``);
-    :meth:`TractionRecords.vehicle_totals` converts them.
+    infinite or non-numeric slip, a slip below 0 (braking, a sensor offset)
+    or above 1, or no usable force at all.  A row that lacks one force but
+    has another is kept for the other: the lacking value is NaN, and the row
+    is flagged (``kept 1 row with missing drawbar_pull``); an unusable
+    optional cell becomes NaN and is flagged too.  Per-track forces are kept
+    per track (``per_track``); :meth:`TractionRecords.vehicle_totals`
+    converts them.
 
     Examples
     --------
     >>> from trackcalc.iotools.datafiles import sample_records
     >>> rec = read_traction_records(sample_records("traction"))
     >>> rec.tests, rec.per_track
-    (['run1', 'run2'], {'drawbar_pull': False})
+    (['run1', 'run2', 'run3'], {'drawbar_pull': False, 'tractive_effort': False})
     >>> print(rec.report().replace(rec.path, "FILE"))
-    FILE: 82 data rows, 80 kept, 2 excluded
-    excluded 1 row with missing drawbar_pull (line 21)
-    excluded 1 row with negative slip (line 52)
-    kept 1 row with duplicated cells (line 32)
+    FILE: 122 data rows, 121 kept, 1 excluded
+    excluded 1 row with negative slip (line 54)
+    kept 1 row with missing drawbar_pull (line 23)
+    kept 1 row with duplicated cells (line 34)
     """
     if duplicates not in ("keep", "drop"):
         raise InputError(f"duplicates = {duplicates!r} is not 'keep' or 'drop'")
@@ -402,17 +406,18 @@ def read_traction_records(path, duplicates="keep") -> TractionRecords:
                 reason = "negative slip"
             elif s > 1:
                 reason = "slip above 1"
-        forces = {}
+        forces, lacking = {}, []
         if reason is None:
             for q, ((fi, _, ff), _per) in force_cols.items():
                 f = _value(cells[fi], decimal_comma)
-                if f is None:
-                    reason = f"missing {q}"
-                    break
-                if isinstance(f, str):
-                    reason = f"non-numeric {q}"
-                    break
-                forces[q] = f * ff
+                if f is None or isinstance(f, str):
+                    lacking.append(f"{'missing' if f is None else 'non-numeric'} {q}")
+                    f = math.nan
+                else:
+                    f *= ff
+                forces[q] = f
+            if len(lacking) == len(force_cols):  # no force at all: nothing to compare
+                reason = " and ".join(lacking)
         if reason is not None:
             excluded.setdefault(reason, []).append(line)
             continue
@@ -430,6 +435,8 @@ def read_traction_records(path, duplicates="keep") -> TractionRecords:
                 flagged.setdefault("an empty test name", []).append(line)
         else:
             name = default_test
+        for kind in lacking:  # another force of the row is kept
+            flagged.setdefault(kind, []).append(line)
         for q, (oi, _, of) in opt_cols.items():
             v = _value(cells[oi], decimal_comma)
             if v is None or isinstance(v, str):

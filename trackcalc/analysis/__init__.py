@@ -1,0 +1,20 @@
+"""Layer 4, analysis: studies over the models, measured traction against predicted.
+
+:mod:`.evaluate` (a model's vehicle totals at any set of measured slips,
+exactly or on a slip grid with a stated interpolation error),
+:mod:`.compare` (models against measured traction records: residuals, RMSE,
+bias, R²), :mod:`.calibrate` (least-squares calibration of any numeric case
+keys to the records, with intervals, correlations and identifiability
+warnings).  They call the models (:mod:`trackcalc.models`) and the fits'
+statistics (:mod:`trackcalc.fitting`); they read no files: the record reader
+is :func:`trackcalc.iotools.traction.read_traction_records`, and anything
+with its attributes (``slip``, ``forces``, ``per_track``, ``test``,
+``line``, ``weight``) will do.
+"""
+
+from .calibrate import TractionFit, calibrate_traction, free_parameter
+from .compare import Comparison, compare_traction
+from .evaluate import ModelValues, model_values
+
+__all__ = ["Comparison", "compare_traction", "ModelValues", "model_values", "TractionFit",
+           "calibrate_traction", "free_parameter"]
