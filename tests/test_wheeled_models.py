@@ -650,3 +650,19 @@ def test_n_at_least_3_is_a_named_error(case, model, mode, n):
 
 def test_errors_are_trackcalc_errors():
     assert issubclass(InputError, TrackcalcError) and issubclass(SolverError, TrackcalcError)
+
+
+@pytest.mark.parametrize("model", ["rigid", "flexible"])
+def test_slips_in_any_order_and_repeated_give_the_sorted_results(model):
+    """The wheeled solves interpolate their starts in slip (Pchip needs increasing
+    slips): 50 slips in random order with repeats, as measured records give them,
+    must give each slip's result as the sorted, distinct sweep does, bit for bit."""
+    case = default_case()
+    slip = np.random.default_rng(5).uniform(0.005, 0.6, 50)
+    slip[3] = slip[7]
+    slip[10] = slip[11] = 0.2
+    mixed = sweep(case, model, slip)
+    u = np.unique(slip)
+    ref = sweep(case, model, u).set_index("slip")
+    for col in ("drawbar_pull_N", "tractive_effort_N", "max_sinkage_m", "tilt_deg"):
+        np.testing.assert_array_equal(mixed[col].to_numpy(), ref.loc[slip, col].to_numpy())

@@ -83,6 +83,8 @@ flexible track's intervals towards both ends (:func:`_profile_rule`).
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 from scipy.interpolate import PchipInterpolator
 from scipy.optimize import brentq
@@ -813,7 +815,24 @@ def solve_wheeled(case: Case, slip, model: str, sinkage: str | None = None):
         the contact profile at every slip
     p : ndarray
         the pressure at its nodes [Pa]
+
+    Notes
+    -----
+    The solves interpolate starting points in slip, which needs the slips
+    in increasing order, each once: slips in any other order, or repeated,
+    are solved sorted and once each, and the results put back in the order
+    asked for.
     """
+    i = np.asarray(slip, dtype=float)
+    if i.size > 1 and not np.all(np.diff(i) > 0):
+        u, back = np.unique(i, return_inverse=True)
+        out, prof, p = solve_wheeled(case, u, model, sinkage)
+        prof = dataclasses.replace(
+            prof, **{f.name: getattr(prof, f.name)[back] for f in dataclasses.fields(prof)
+                     if f.name != "info"},
+            info={k: v[back] if np.ndim(v) and np.shape(v)[0] == u.size else v
+                  for k, v in prof.info.items()})
+        return {k: v[back] for k, v in out.items()}, prof, p[back]
     problem = WheeledProblem(case, slip, model, sinkage)
     y = solve_free_tilt(problem) if problem.tilt_is_free else solve_fixed_tilt(problem)
     out, prof, p = problem.result(y)
