@@ -7,7 +7,9 @@ default case as a commented TOML file to start from.
 ``trackcalc fit-sinkage FILE.csv [--toml OUT.toml]`` and ``trackcalc fit-shear
 FILE.csv [--surface rubber|steel] [--toml OUT.toml]`` fit bevameter records
 (sections 4.2, 4.3), print the estimates with their intervals and write the
-fitted ``[soil]`` table.
+fitted ``[soil]`` table.  ``trackcalc compare CASE RECORDS`` sets models
+against measured traction records, ``trackcalc fit-traction CASE RECORDS
+--free K,c_a`` calibrates case keys to them (issue 11).
 
 Every error the user can cause ends the command with one line on stderr,
 ``trackcalc: error: ...``, exit status 2, and no output file written or left
@@ -445,6 +447,155 @@ def _cmd_fit_shear(args, outputs: _Outputs) -> int:
     return 0
 
 
+_REPORT_SUFFIXES = (".xlsx", ".csv", ".png", ".pdf", ".svg")
+
+
+def _load_case_arg(path):
+    """A case from a TOML file or a workbook trackcalc wrote, plausibility warnings printed."""
+    from .iotools.load import load_case
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", PlausibilityWarning)
+        case = load_case(path)
+    _print_warnings(caught, PlausibilityWarning)
+    return case
+
+
+def _read_records(args):
+    """The traction records of ``args.records``, the runs of ``--test`` only, report printed."""
+    from .iotools.traction import read_traction_records
+
+    rec = read_traction_records(args.records, duplicates=args.duplicates)
+    if args.test:
+        rec = rec.select([t.strip() for t in args.test.split(",") if t.strip()])
+    _say(rec.report())
+    return rec
+
+
+def _with_file(exc: TrackcalcError, path) -> TrackcalcError:
+    """The error of a model or a fit, with the case file it is about in front."""
+    text = str(exc)
+    return type(exc)(text if text.startswith(str(path)) else f"{path}: {text}")
+
+
+def _write_reports(outputs: _Outputs, comparison, fit=None) -> None:
+    """Fill every ``-o`` target of compare/fit-traction: a workbook, the points as CSV, a plot."""
+    for out in outputs:
+        suffix = out.suffix.lower()
+        if suffix == ".xlsx":
+            from .iotools.fieldbook import write_comparison_workbook, write_traction_workbook
+
+            if fit is None:
+                outputs.write(out, lambda tmp: write_comparison_workbook(tmp, comparison))
+            else:
+                outputs.write(out, lambda tmp: write_traction_workbook(tmp, fit))
+        elif suffix == ".csv":
+            from .iotools.fieldbook import write_comparison_csv
+
+            outputs.write(out, lambda tmp: write_comparison_csv(tmp, comparison))
+        elif suffix in (".png", ".pdf", ".svg"):
+            outputs.write(out, lambda tmp, suffix=suffix: _save_plot(tmp, suffix, comparison,
+                                                                     fit))
+
+
+def _save_plot(path, suffix, comparison, fit):
+    import matplotlib
+
+    matplotlib.use("Agg")  # headless: no display needed
+    import matplotlib.pyplot as plt
+
+    from .ui.plotting import plot_calibration, plot_traction_comparison, plot_traction_residuals
+
+    quantities = comparison.quantities
+    if fit is not None:
+        fig = plot_calibration(fit, quantity=quantities[0])
+    else:
+        fig, axes = plt.subplots(2, len(quantities), figsize=(6.4 * len(quantities), 8.0),
+                                 squeeze=False, constrained_layout=True)
+        for k, q in enumerate(quantities):
+            plot_traction_comparison(comparison, quantity=q, ax=axes[0, k])
+            plot_traction_residuals(comparison, quantity=q, ax=axes[1, k])
+    try:
+        fig.savefig(path, format=suffix[1:], dpi=120)
+    finally:
+        plt.close(fig)
+
+
+def _cmd_compare(args, outputs: _Outputs) -> int:
+    for out in args.output or []:  # before any work: a bad -o costs nothing
+        outputs.add("-o", out, suffixes=_REPORT_SUFFIXES)
+    from .analysis.compare import compare_traction
+
+    case = _load_case_arg(args.case)
+    models = _parse_models(args.model) if args.model else list(case.run.models)
+    _say(f"trackcalc {__version__}: compare {case.origin} with {args.records}")
+    rec = _read_records(args)
+    try:
+        comparison = compare_traction(case, rec, models, exact=args.exact)
+    except TrackcalcError as exc:
+        raise _with_file(exc, args.case) from None
+    _say()
+    _say(comparison.summary())
+    _write_reports(outputs, comparison)
+    for out in outputs.commit():
+        _say(f"wrote {out}")
+    return 0
+
+
+def _parse_force(text: str, option: str) -> float:
+    """A force given on the command line, a number in N or a quantity string ("0.3 kN")."""
+    from .core.units import to_si
+
+    return float(to_si(text, "force", option))
+
+
+def _cmd_fit_traction(args, outputs: _Outputs) -> int:
+    for out in args.output or []:
+        outputs.add("-o", out, suffixes=_REPORT_SUFFIXES)
+    out_toml = _toml_target(args, outputs)
+    from .analysis.calibrate import LOSSES, calibrate_traction
+
+    if args.loss not in LOSSES:
+        raise CaseFileError(f"--loss {args.loss}: unknown loss; use one of {', '.join(LOSSES)}")
+    f_scale = _parse_force(args.f_scale, "--f-scale") if args.f_scale else None
+    if args.bins is not None and args.bins < 1:
+        raise CaseFileError(f"--bins {args.bins} must be a whole number >= 1")
+    if args.model not in MODEL_NAMES:
+        raise CaseFileError(f"--model: unknown model {args.model!r}; valid models: "
+                            f"{', '.join(MODEL_NAMES)}")
+    case = _load_case_arg(args.case)
+    _say(f"trackcalc {__version__}: fit-traction {case.origin} with {args.records}")
+    rec = _read_records(args)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            fit = calibrate_traction(case, rec, args.model, args.free, loss=args.loss,
+                                     f_scale=f_scale, bins=args.bins,
+                                     confidence=args.confidence, exact=args.exact)
+        except TrackcalcError as exc:
+            raise _with_file(exc, args.case) from None
+    _say()
+    _say(fit.summary())
+    _say()
+    _say("before calibration:")
+    _say(fit.start.summary())
+    _say("after calibration:")
+    _say(fit.calibrated.summary())
+    _print_fit_warnings(caught)
+    if out_toml is not None:
+        import shlex
+
+        from .iotools.soiltoml import traction_fit_toml
+
+        text = traction_fit_toml(fit, records=str(args.records), command="trackcalc " + " ".join(
+            shlex.quote(a) for a in args.argv))
+        outputs.write(out_toml, lambda tmp: tmp.write_text(text, encoding="utf-8"))
+    _write_reports(outputs, fit.calibrated, fit)
+    for out in outputs.commit():
+        _say(f"wrote {out}")
+    return 0
+
+
 def _cmd_app(args, outputs: _Outputs) -> int:  # writes no file: outputs stays empty
     try:
         from .ui.app import main as app_main
@@ -510,6 +661,33 @@ def build_parser() -> argparse.ArgumentParser:
                    "from the joint fit of all records")
     _add_fit_output(p)
     p.set_defaults(func=_cmd_fit_shear)
+    p = sub.add_parser("compare", help="set models against measured traction records")
+    _add_traction_input(p)
+    p.add_argument("--model", help=f"comma-separated models ({', '.join(MODEL_NAMES)}; "
+                   "default: the case's [run] models)")
+    _add_report_output(p)
+    p.set_defaults(func=_cmd_compare)
+    p = sub.add_parser("fit-traction",
+                       help="calibrate case keys (K, c_a, internal_loss, ...) to measured "
+                            "traction records")
+    _add_traction_input(p)
+    p.add_argument("--model", default="trapezoidal",
+                   help=f"the model to calibrate ({', '.join(MODEL_NAMES)}; default "
+                        "trapezoidal)")
+    p.add_argument("--free", required=True,
+                   help="comma-separated case keys to calibrate, e.g. K,c_a or "
+                        "soil.K,track.internal_loss")
+    p.add_argument("--loss", default="linear",
+                   help="least-squares loss: linear (default), or a robust soft_l1, huber, "
+                        "cauchy, arctan for data with outliers")
+    p.add_argument("--f-scale", metavar="FORCE",
+                   help="the robust loss's scale, e.g. '300 N' (default: 1.4826 x the median "
+                        "absolute residual of the plain fit)")
+    p.add_argument("--bins", type=int,
+                   help="fit the means of this many slip bins per weight, quantity and run")
+    _add_report_output(p)
+    _add_fit_output(p)
+    p.set_defaults(func=_cmd_fit_traction)
     p = sub.add_parser("app", help="open the dashboard in the browser (needs the app extra)")
     p.add_argument("case", nargs="?",
                    help="TOML case file or workbook to open with (default: the built-in case)")
@@ -520,8 +698,31 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _add_traction_input(p):
+    p.add_argument("case", help="TOML case file, or a workbook trackcalc wrote: the vehicle, "
+                   "track and soil of the test")
+    p.add_argument("records", help="traction records, CSV or xlsx: slip or slip_pct, "
+                   "drawbar_pull_<N|kN> and/or tractive_effort_<N|kN> (data/README.md)")
+    p.add_argument("--test", help="comma-separated runs (the test column) to use; default all")
+    p.add_argument("--duplicates", choices=("keep", "drop"), default="keep",
+                   help="rows repeating an earlier row exactly: keep (default) or drop; "
+                        "reported either way")
+    p.add_argument("--exact", action="store_true", default=None,
+                   help="solve the model at every distinct slip, however many (default: "
+                        "exactly up to 1000, else on a slip grid with a stated error)")
+
+
+def _add_report_output(p):
+    p.add_argument("-o", "--output", action="append", metavar="OUT",
+                   help="write OUT.xlsx (records, model values, residuals, charts), OUT.csv "
+                        "(the points with model values and residuals) or OUT.png/.pdf/.svg "
+                        "(the plot); may be repeated")
+
+
 def _add_fit_output(p):
-    p.add_argument("--toml", metavar="OUT.toml", help="write the fitted [soil] table to OUT.toml")
+    p.add_argument("--toml", metavar="OUT.toml",
+                   help="write the fitted values, commented with their standard errors and "
+                        "intervals, to OUT.toml")
     p.add_argument("--force", action="store_true", help="overwrite an existing OUT.toml")
     p.add_argument("--confidence", type=float, default=0.95,
                    help="level of the intervals (default 0.95)")
@@ -547,6 +748,7 @@ def main(argv=None) -> int:
         pass
     try:
         args = build_parser().parse_args(argv)
+        args.argv = list(sys.argv[1:] if argv is None else argv)
         try:
             with _Outputs() as outputs:  # what is not committed is removed, on any failure
                 return args.func(args, outputs)

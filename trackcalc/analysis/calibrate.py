@@ -45,7 +45,6 @@ import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
-import pandas as pd
 from scipy import optimize
 
 from ..core.errors import InputError, SolverError
@@ -77,6 +76,7 @@ KNEE = 3.0
 _TABLES = ("soil", "vehicle", "track")
 _NOT_FREE = {"str", "choice", "int"}
 _SHEAR_KEYS = {("c_a", "delta"), ("c", "phi")}
+_ON_BOUND = 1e-7  # an estimate this close to a bound, in units of its scale, is on it
 _HUGE = 1e6  # scaled residual that stands for "no solution here" on a trial step
 
 
@@ -203,20 +203,23 @@ def _bounds(p, x0):
     return lo, hi
 
 
-def _binned(points, bins):
-    """Bin means of the points: per weight, quantity and run, ``bins`` slip bins each."""
-    rows = []
-    for (w, q, test), part in points.groupby(["weight_N", "quantity", "test"], sort=False):
-        s = part["slip"].to_numpy()
+def _bin_index(points, bins):
+    """The bin of each point: per weight, quantity and run, ``bins`` equal slip bins.
+
+    Returns the bin number of every point (0, 1, ... in order of first
+    appearance, empty bins skipped) and the number of bins.
+    """
+    key = np.empty(len(points), dtype=np.int64)
+    groups = points.groupby(["weight_N", "quantity", "test"], sort=False).indices
+    offset = 0
+    for rows in groups.values():
+        s = points["slip"].to_numpy()[rows]
         edges = np.linspace(s.min(), s.max(), bins + 1)
         k = np.clip(np.searchsorted(edges, s, side="right") - 1, 0, bins - 1)
-        for b in np.unique(k):
-            sel = k == b
-            rows.append({"test": test, "line": int(part["line"].to_numpy()[sel][0]),
-                         "slip": float(s[sel].mean()), "weight_N": w, "quantity": q,
-                         "measured_N": float(part["measured_N"].to_numpy()[sel].mean()),
-                         "count": int(sel.sum())})
-    return pd.DataFrame(rows)
+        used, k = np.unique(k, return_inverse=True)
+        key[rows] = offset + k
+        offset += used.size
+    return key, offset
 
 
 def _irls_weights(loss, z):
@@ -232,9 +235,10 @@ def _irls_weights(loss, z):
     return 1.0 / (1.0 + z**2)  # arctan
 
 
-def _identifiability(case, free, names, x, fit, points, lo_hi, jac, single_load):
+def _identifiability(case, free, names, x, fit, points, lo_hi, jac, single_load, scale):
     """Messages on what the records cannot determine."""
     out = []
+    on_bound = set()
     # a parameter the records do not depend on
     norms = np.linalg.norm(jac, axis=0)
     for name, nrm in zip(free, norms, strict=True):
@@ -242,9 +246,10 @@ def _identifiability(case, free, names, x, fit, points, lo_hi, jac, single_load)
             out.append(f"the records do not depend on {name} (zero sensitivity): it keeps its "
                        "starting value and cannot be calibrated from these quantities")
     # bounds reached
-    for name, v, (lo, hi) in zip(free, x, lo_hi, strict=True):
+    for name, v, (lo, hi), sc in zip(free, x, lo_hi, scale, strict=True):
         for b in (lo, hi):
-            if np.isfinite(b) and abs(v - b) <= 1e-6 * max(abs(b), abs(v), 1e-12) + 1e-300:
+            if np.isfinite(b) and abs(v - b) <= _ON_BOUND * sc:
+                on_bound.add(name)
                 out.append(f"{name} = {v:.6g} reached the bound {b:.6g} of its valid range: "
                            "the data push it beyond; the interval is not meaningful")
     # correlations
@@ -278,7 +283,8 @@ def _identifiability(case, free, names, x, fit, points, lo_hi, jac, single_load)
                    "in the tail; measure at lower slips")
     # poorly determined
     for name, v, se in zip(free, x, fit.standard_errors, strict=True):
-        if np.isfinite(se) and v != 0 and se > RELATIVE_SE_LIMIT * abs(v):
+        if name not in on_bound and np.isfinite(se) and v != 0 \
+                and se > RELATIVE_SE_LIMIT * abs(v):
             out.append(f"{name} is poorly determined: standard error {se:.3g} is "
                        f"{100 * se / abs(v):.0f} % of the estimate {v:.6g}")
     return out
@@ -384,17 +390,23 @@ def calibrate_traction(case: Case, records, model: str, free, *, loss="linear",
     scale = np.array([abs(v) if v != 0 else _zero_scale(p) for (_, p), v in
                       zip(resolved, x0, strict=True)])
 
-    all_points = traction_points(records, case)
+    points = traction_points(records, case)
+    observed_all = points["measured_N"].to_numpy()
     binning = None
-    points = all_points
-    if bins is not None:
-        points = _binned(all_points, int(bins))
-        binning = (f"{len(all_points)} points binned into {len(points)} bin means ({bins} "
-                   "equal slip bins per weight, quantity and run), each weighted by its "
-                   "count")
-    counts = points["count"].to_numpy() if "count" in points else np.ones(len(points))
+    if bins is None:
+        key, n_obs = np.arange(len(points)), len(points)
+    else:
+        key, n_obs = _bin_index(points, int(bins))
+        binning = (f"{len(points)} points binned into {n_obs} bin means ({bins} equal slip "
+                   "bins per weight, quantity and run), each weighted by its count; the "
+                   "model is averaged over the same points as the measurements")
+    counts = np.bincount(key, minlength=n_obs).astype(float)
+
+    def bin_means(v):
+        return v if bins is None else np.bincount(key, weights=v, minlength=n_obs) / counts
+
     root_w = np.sqrt(counts)
-    observed = points["measured_N"].to_numpy()
+    observed = bin_means(observed_all)
     y_scale = max(float(np.max(np.abs(observed))), 1.0)
     distinct = points.groupby("weight_N")["slip"].nunique().max()
     use_exact = bool(distinct <= EXACT_LIMIT) if exact is None else bool(exact)
@@ -406,7 +418,7 @@ def calibrate_traction(case: Case, records, model: str, free, *, loss="linear",
     def model_at(x, estimate_error=False):
         values, how = model_columns(points, case_at(x), [model], exact=use_exact,
                                     estimate_error=estimate_error)
-        return values[model], how[model]
+        return bin_means(values[model]), how[model]
 
     try:
         model_at(x0)
@@ -452,6 +464,11 @@ def calibrate_traction(case: Case, records, model: str, free, *, loss="linear",
                         " (1.4826 × the median absolute residual of the plain fit)"))
     theta = res.x
     x = theta * scale
+    for j, (lo, hi) in enumerate(lo_hi):  # on a bound (to the solver's tolerance): at it
+        for b in (lo, hi):
+            if np.isfinite(b) and abs(x[j] - b) <= _ON_BOUND * scale[j]:
+                x[j] = b
+    theta = x / scale
     fitted, how = model_at(x, estimate_error=True)
     notes.insert(0, f"{model} model {how}")
     if binning:
@@ -471,7 +488,7 @@ def calibrate_traction(case: Case, records, model: str, free, *, loss="linear",
     if loss != "linear":
         w = _irls_weights(loss, (root_w * r_n / fs_used) ** 2)
     messages = []
-    single_load = all_points["weight_N"].nunique() == 1
+    single_load = points["weight_N"].nunique() == 1
     names = [p.key for _, p in resolved]
     units = [p.si_unit for _, p in resolved]
     with warnings.catch_warnings(record=True) as caught:
@@ -481,8 +498,8 @@ def calibrate_traction(case: Case, records, model: str, free, *, loss="linear",
                              "", messages, "N", ssr_weighted=float(np.sum(w * counts * r_n**2)),
                              predict=None)
     base_msgs = [str(c.message) for c in caught if issubclass(c.category, FitWarning)]
-    extra = _identifiability(case, qualified, names, x, fit, all_points, lo_hi, jac_nat,
-                             single_load)
+    extra = _identifiability(case, qualified, names, x, fit, points, lo_hi, jac_nat,
+                             single_load, scale)
     all_msgs = tuple(dict.fromkeys(base_msgs + extra))
     fit = dataclasses.replace(fit, warnings=all_msgs)
     for msg in extra:

@@ -184,7 +184,7 @@ def fit_metrics(measured, model):
 
 def _metrics(points, models, quantities):
     rows = []
-    tests = list(dict.fromkeys(points["test"]))
+    tests = list(pd.unique(points["test"]))
     for model in models:
         for q in quantities:
             sel = points[points["quantity"] == q]
@@ -213,7 +213,7 @@ def model_columns(points: pd.DataFrame, case: Case, models, *, exact=None,
     aligned with the rows of ``points``.
     """
     cases = _weight_cases(case, points["weight_N"].to_numpy())
-    quantities = tuple(dict.fromkeys(points["quantity"]))
+    quantities = tuple(pd.unique(points["quantity"]))
     values, how = {}, {}
     for model in models:
         out = np.empty(len(points))
@@ -271,7 +271,7 @@ def compare_traction(case: Case, records, models=None, *, exact=None) -> Compari
         if not isinstance(m, str) or m not in MODELS:
             raise InputError(f"unknown model {m!r}; valid models: {', '.join(MODELS)}")
     points = traction_points(records, case)
-    quantities = tuple(dict.fromkeys(points["quantity"]))
+    quantities = tuple(pd.unique(points["quantity"]))
     values, how = model_columns(points, case, models, exact=exact)
     for m in models:
         points[f"{m}_N"] = values[m]

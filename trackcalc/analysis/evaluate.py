@@ -70,8 +70,10 @@ class ModelValues:
             return f"solved exactly at {self.n_solved} distinct slips"
         errs = ", ".join(f"{q.replace('_', ' ')} {e:.3g} N" for q, e in
                          self.interpolation_error.items() if np.isfinite(e))
-        return (f"solved at {self.n_solved} slips (even in √slip) and interpolated by a "
-                f"cubic spline" + (f"; largest interpolation error {errs}" if errs else ""))
+        grid = (self.n_solved + 1) // 2 if errs else self.n_solved
+        return (f"solved at {grid} slips (even in √slip), a cubic spline between" + (
+            f"; largest interpolation error (at the {grid - 1} midpoints) {errs}" if errs
+            else ""))
 
 
 def model_totals(case: Case, model: str, slip, quantities=QUANTITIES):
