@@ -9,10 +9,11 @@ layers below it (``docs/architecture.md``):
    resistance, drive, performance);
 2. :mod:`trackcalc.fitting`: soil parameters from bevameter records;
 3. :mod:`trackcalc.models`: cases, the four track models, the sweep;
-4. :mod:`trackcalc.iotools`: case files, records, terrain tables, the
-   workbook, atomic writes;
-5. :mod:`trackcalc.ui`: plots and widgets (not loaded by ``import trackcalc``);
-6. :mod:`trackcalc.cli`: the command line.
+4. :mod:`trackcalc.analysis`: models against measured traction, calibration;
+5. :mod:`trackcalc.iotools`: case files, records, terrain tables, the
+   workbooks, atomic writes;
+6. :mod:`trackcalc.ui`: plots and widgets (not loaded by ``import trackcalc``);
+7. :mod:`trackcalc.cli`: the command line.
 
 This module is the public API on top of them.
 """
@@ -31,15 +32,17 @@ from .core.version import __version__
 
 if TYPE_CHECKING:  # the names below are imported on first use (__getattr__)
     from .iotools.casefile import default_case, default_case_text, parse_case
+    from .analysis import calibrate_traction, compare_traction
     from .iotools.load import load_case
+    from .iotools.traction import read_traction_records
     from .models import MODELS, RESULT_COLUMNS, Case, contact_profile, sweep
 
 _compat.install()
 
 __all__ = [
     "Case", "default_case", "default_case_text", "load_case", "parse_case", "sweep",
-    "contact_profile", "MODELS", "RESULT_COLUMNS",
-    "TrackcalcError", "InputError", "CaseFileError", "SolverError", "PlausibilityWarning",
+    "contact_profile", "MODELS", "RESULT_COLUMNS", "read_traction_records", "compare_traction",
+    "calibrate_traction", "TrackcalcError", "InputError", "CaseFileError", "SolverError", "PlausibilityWarning",
     "__version__",
 ]
 
@@ -57,11 +60,14 @@ _LAZY = {
     "RESULT_COLUMNS": "models",
     "contact_profile": "models",
     "sweep": "models",
+    "read_traction_records": "iotools.traction",
+    "compare_traction": "analysis",
+    "calibrate_traction": "analysis",
 }
 
 #: The layers that ``import trackcalc`` loaded before it was lazy; ``trackcalc.models``
 #: and the like still work without their own import statement.
-_SUBPACKAGES = ("core", "equations", "fitting", "models", "iotools")
+_SUBPACKAGES = ("core", "equations", "fitting", "models", "analysis", "iotools")
 
 
 def __getattr__(name):

@@ -15,6 +15,7 @@ with its attributes (``slip``, ``forces``, ``per_track``, ``test``,
 from .calibrate import TractionFit, calibrate_traction, free_parameter
 from .compare import Comparison, compare_traction
 from .evaluate import ModelValues, model_values
+from .synthetic import synthetic_traction
 
 __all__ = ["Comparison", "compare_traction", "ModelValues", "model_values", "TractionFit",
-           "calibrate_traction", "free_parameter"]
+           "calibrate_traction", "free_parameter", "synthetic_traction"]

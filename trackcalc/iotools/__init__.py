@@ -1,4 +1,4 @@
-"""Layer 4, input and output: everything that touches a file.
+"""Layer 5, input and output: everything that touches a file.
 
 :mod:`.datafiles` (the shipped data files), :mod:`.atomic` (writes that
 appear whole or not at all), :mod:`.terrain` (named terrains, Table 4.1),

@@ -1,4 +1,4 @@
-"""Layer 5, the user interface: matplotlib plots and ipywidgets explorers.
+"""Layer 6, the user interface: matplotlib plots and ipywidgets explorers.
 
 :mod:`.plotting` (figures of the chapter's quantities), :mod:`.widgets` (the
 track-model explorer), :mod:`.soil_widgets` (the soil-curve explorer).  They
