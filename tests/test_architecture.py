@@ -239,3 +239,16 @@ def test_relative_imports_resolve(source, expected):
     found = imports_in(source + "\n", "trackcalc.equations.probe")
     assert found[0][0] == expected
     assert found[0][2] == source.startswith("def")
+
+
+def test_every_layer_is_installed():
+    """Each folder of the package is listed in pyproject.toml's packages: a folder
+    left out works in a checkout (editable install) and is missing from a wheel."""
+    import tomllib
+
+    listed = set(tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))[
+        "tool"]["setuptools"]["packages"])
+    folders = {module_name(p) for p in PACKAGE.rglob("__init__.py")}
+    assert folders <= listed, sorted(folders - listed)
+    assert set(LAYERS) - {"cli", "_compat", "__init__"} <= {f.split(".")[1] for f in folders
+                                                              if "." in f}
