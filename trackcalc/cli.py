@@ -507,16 +507,19 @@ def _save_plot(path, suffix, comparison, fit):
     from .ui.plotting import plot_calibration, plot_traction_comparison, plot_traction_residuals
 
     quantities = comparison.quantities
-    if fit is not None:
-        fig = plot_calibration(fit, quantity=quantities[0])
-    else:
-        fig, axes = plt.subplots(2, len(quantities), figsize=(6.4 * len(quantities), 8.0),
+    if fit is not None:  # one row a measured quantity: curves before/after, residuals
+        fig, axes = plt.subplots(len(quantities), 2, figsize=(14.0, 5.2 * len(quantities)),
+                                 squeeze=False, constrained_layout=True)
+        for k, q in enumerate(quantities):
+            plot_calibration(fit, quantity=q, axes=axes[k])
+    else:  # one column a measured quantity: records and curves, residuals below
+        fig, axes = plt.subplots(2, len(quantities), figsize=(7.5 * len(quantities), 9.0),
                                  squeeze=False, constrained_layout=True)
         for k, q in enumerate(quantities):
             plot_traction_comparison(comparison, quantity=q, ax=axes[0, k])
             plot_traction_residuals(comparison, quantity=q, ax=axes[1, k])
-    try:
-        fig.savefig(path, format=suffix[1:], dpi=120)
+    try:  # "tight": the legends beside the axes and the titles stay inside the picture
+        fig.savefig(path, format=suffix[1:], dpi=120, bbox_inches="tight")
     finally:
         plt.close(fig)
 
