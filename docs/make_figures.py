@@ -6,7 +6,9 @@ Run from anywhere::
 
 It writes ``docs/img/performance.png``: the four performance curves
 (:func:`trackcalc.plotting.plot_performance`) of the built-in default case,
-all four track models.  The PNG carries no version metadata, so it
+all four track models; and ``docs/img/calibration.png``: the trapezoidal
+model calibrated to the sample traction records
+(:func:`trackcalc.ui.plotting.plot_calibration`).  The PNG carries no version metadata, so it
 changes only when the results or the plot do.
 """
 
@@ -42,8 +44,31 @@ def performance_figure(path: Path) -> Path:
     return path
 
 
+def calibration_figure(path: Path) -> Path:
+    """K and internal_loss of the trapezoidal model calibrated to the sample traction records."""
+    import warnings
+
+    import matplotlib.pyplot as plt
+
+    from trackcalc.iotools.datafiles import sample_records
+    from trackcalc.ui.plotting import plot_calibration
+
+    records = trackcalc.read_traction_records(sample_records("traction"))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        fit = trackcalc.calibrate_traction(trackcalc.default_case(), records, "trapezoidal",
+                                           "K, internal_loss")
+    fig, _, _ = plot_calibration(fit, "drawbar_pull")
+    fig.set_size_inches(13.0, 4.8)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=130, metadata={"Software": None}, bbox_inches="tight")
+    plt.close(fig)
+    return path
+
+
 def main() -> None:
-    for path in (performance_figure(IMG / "performance.png"),):
+    for path in (performance_figure(IMG / "performance.png"),
+                 calibration_figure(IMG / "calibration.png")):
         print(f"wrote {path}")
 
 
