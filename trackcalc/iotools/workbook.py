@@ -277,10 +277,11 @@ def _page_setup(ws, area, landscape=True, title_rows=None, title_cols=None, fit_
     """
     from openpyxl.worksheet.page import PageMargins
     from openpyxl.worksheet.pagebreak import Break
+    from openpyxl.worksheet.worksheet import Worksheet
 
     ws.print_area = area
     ws.page_setup.orientation = "landscape" if landscape else "portrait"
-    ws.page_setup.paperSize = ws.PAPERSIZE_A4
+    ws.page_setup.paperSize = Worksheet.PAPERSIZE_A4  # also for write-only sheets
     ws.sheet_properties.pageSetUpPr.fitToPage = True
     ws.page_setup.fitToWidth = fit_width
     ws.page_setup.fitToHeight = 0
