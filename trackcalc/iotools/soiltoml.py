@@ -12,11 +12,12 @@ import json
 import numpy as np
 
 from ..core.errors import InputError
-from ..core.parameters import parameter
+from ..core.parameters import parameter, spec
 from ..fitting import FitResult, ShearFit, SinkageFit
 from .casefile import default_case_text
 
-__all__ = ["soil_toml", "fit_soil_toml", "case_text"]
+__all__ = ["soil_toml", "fit_soil_toml", "case_text", "traction_fit_toml",
+           "traction_case_toml"]
 
 # ---------------------------------------------------------------------------
 # writing [soil] tables and case files
@@ -69,7 +70,7 @@ def soil_toml(soil: dict, comments: dict | None = None, header=()) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _unit_of(key: str) -> str:
+def _unit_of(key: str, table: str = "soil") -> str:
     """The SI unit of a ``[soil]`` key, from the registry (empty for a key it does not know).
 
     Parameters
@@ -88,7 +89,7 @@ def _unit_of(key: str) -> str:
     ('N/m^(n+1)', 'deg', '')
     """
     try:
-        return parameter("soil", key).si_unit
+        return parameter(table, key).si_unit
     except KeyError:
         return ""
 
@@ -210,3 +211,178 @@ def case_text(soil_table: str, base_text: str | None = None) -> str:
     head = "\n".join(lines[:start])
     tail = "\n".join(lines[stop:])
     return (head + "\n" if head else "") + table + "\n" + tail + "\n"
+
+
+# ---------------------------------------------------------------------------
+# a calibration to traction records: the calibrated keys in their own tables
+
+
+def _uncertainty_comment(result, name, unit) -> str:
+    """``unit; standard error ...; 95 % interval [...]``, as :func:`fit_soil_toml` writes it."""
+    se = result.standard_error(name)
+    lo, hi = result.interval(name)
+    pct = f"{100 * result.confidence:g} %"
+    if np.isfinite(se):
+        return f"{unit}; standard error {se:.4g}; {pct} interval [{lo:.6g}, {hi:.6g}]"
+    return f"{unit}; no standard error (no degree of freedom)"
+
+
+def _traction_header(tf, records_file=None):
+    fit = tf.fit
+    lines = tf.calibrated.report.splitlines()
+    source = str(records_file) if records_file is not None else (
+        lines[0].rpartition(": ")[0] if lines and ": " in lines[0] else "(records)")
+    out = [f"{', '.join(tf.free)} calibrated by trackcalc to traction records {source}:",
+           f"{tf.model} model, least squares on measured minus model [N]; starting case "
+           f"{tf.start.case.origin}.",
+           f"loss {tf.loss}" + ("" if tf.f_scale is None else f", f_scale = {tf.f_scale:.4g} N")
+           + "; " + (f"binning: {tf.binning}" if tf.binning else "no binning") + ".",
+           f"{fit.n_points} points, R² = {fit.r_squared:.6f}, RMSE = {fit.rmse:.4g} N.",
+           f"SI units (angles in degrees); standard errors and {100 * fit.confidence:g} % "
+           "intervals in the comments."]
+    out += [f"warning: {w}" for w in fit.warnings]
+    return out
+
+
+def _calibrated(tf):
+    """``{table: {key: (value, comment)}}`` of a TractionFit's estimates, in ``tf.free``'s order."""
+    out: dict = {}
+    for full, name, unit in zip(tf.free, tf.fit.names, tf.fit.units, strict=True):
+        table, _, key = full.rpartition(".")
+        value = float(getattr(getattr(tf.case, table), key))
+        unit = _unit_of(key, table) or unit
+        out.setdefault(table, {})[key] = (value, _uncertainty_comment(tf.fit, name, unit))
+    return out
+
+
+def _table_lines(table, items):
+    lines = [f"[{table}]"]
+    for key, (value, comment) in items.items():
+        text = f"{key} = {_case_value(value)}"
+        if comment:
+            text += f"  # {comment}"
+        lines.append(text)
+    return lines
+
+
+def _case_value(value) -> str:
+    """A case-file value as TOML: strings, whole numbers, floats (all digits), lists, tables."""
+    if isinstance(value, (int, np.integer)) and not isinstance(value, bool):
+        return str(int(value))
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_case_value(v) for v in value) + "]"
+    if isinstance(value, dict):
+        return "{ " + ", ".join(f"{k} = {_case_value(v)}" for k, v in value.items()) + " }"
+    return _toml_value(value)
+
+
+def traction_fit_toml(traction_fit, records_file=None, header=()) -> str:
+    """The calibrated keys of a traction calibration as a case-file fragment.
+
+    Each key goes in its own table (``[soil] K``, ``[track]
+    internal_loss``), in the form :func:`fit_soil_toml` writes: the estimate
+    in SI with all its digits, then its unit, standard error and interval as
+    a comment.  Comment lines above say what was calibrated, from which
+    records, with which model, loss and binning, the fit's R² and RMSE and
+    its warnings.
+
+    Parameters
+    ----------
+    traction_fit : TractionFit
+        from :func:`trackcalc.analysis.calibrate_traction`
+    records_file : str or Path, optional
+        the records' file, for the header; default the path in the records'
+        report [-]
+    header : sequence of str, optional
+        further comment lines, put first [-]
+
+    Returns
+    -------
+    str
+        the fragment, ending in a newline; merge it into a case file (or use
+        :func:`traction_case_toml` for a whole one)
+
+    Examples
+    --------
+    >>> import tomllib, warnings
+    >>> from trackcalc import default_case
+    >>> from trackcalc.analysis import calibrate_traction
+    >>> from trackcalc.iotools.datafiles import sample_records
+    >>> from trackcalc.iotools.traction import read_traction_records
+    >>> rec = read_traction_records(sample_records("traction"))
+    >>> with warnings.catch_warnings():
+    ...     warnings.simplefilter("ignore")
+    ...     cal = calibrate_traction(default_case(), rec, "trapezoidal", "K, internal_loss")
+    >>> text = traction_fit_toml(cal)
+    >>> print(next(ln for ln in text.splitlines() if ln.startswith("K =")).split("#")[1])
+     m; standard error 0.0002344; 95 % interval [0.0396533, 0.0405768]
+    >>> tomllib.loads(text)["track"]["internal_loss"] == cal.case.track.internal_loss
+    True
+    """
+    tf = traction_fit
+    lines = [f"# {h}" if h else "#" for h in [*header, *_traction_header(tf, records_file)]]
+    for table, items in _calibrated(tf).items():
+        lines.append("")
+        lines += _table_lines(table, items)
+    return "\n".join(lines) + "\n"
+
+
+def traction_case_toml(traction_fit, records_file=None, header=()) -> str:
+    """A whole case file: the starting case with the calibrated values put in.
+
+    Every key of the calibrated case (:attr:`TractionFit.case`), in SI
+    (angles in degrees) with all digits, so that
+    :func:`trackcalc.load_case` reads back the same case; the calibrated
+    keys commented with their unit, standard error and interval as in
+    :func:`traction_fit_toml`, the header the same.
+
+    Parameters
+    ----------
+    traction_fit : TractionFit
+    records_file : str or Path, optional
+        as in :func:`traction_fit_toml` [-]
+    header : sequence of str, optional
+        further comment lines, put first [-]
+
+    Returns
+    -------
+    str
+        the case file's text
+
+    Examples
+    --------
+    >>> import tomllib, warnings
+    >>> from trackcalc import default_case, parse_case
+    >>> from trackcalc.analysis import calibrate_traction
+    >>> from trackcalc.iotools.datafiles import sample_records
+    >>> from trackcalc.iotools.traction import read_traction_records
+    >>> rec = read_traction_records(sample_records("traction"))
+    >>> with warnings.catch_warnings():
+    ...     warnings.simplefilter("ignore")
+    ...     cal = calibrate_traction(default_case(), rec, "trapezoidal", "K")
+    >>> back = parse_case(tomllib.loads(traction_case_toml(cal)))
+    >>> back.soil.K == cal.case.soil.K, back.track == cal.case.track
+    (True, True)
+    """
+    tf = traction_fit
+    cal = _calibrated(tf)
+    head = [*header, *_traction_header(tf, records_file),
+            "Every key of the starting case, SI, the calibrated ones commented."]
+    lines = [f"# {h}" if h else "#" for h in head]
+    data = tf.case.to_dict()
+    for table in ("soil", "vehicle", "track", "run"):
+        items = {}
+        for key, value in data[table].items():
+            if table == "soil" and key == "from_soil" and value == "":
+                continue  # nothing to fill from: every soil key is written
+            comment = ""
+            if key in cal.get(table, {}):
+                comment = cal[table][key][1]
+            elif table != "run":
+                unit = _unit_of(key, table)
+                if unit and unit != "-" and spec(table)[key].kind not in ("str", "choice"):
+                    comment = unit
+            items[key] = (value, comment)
+        lines.append("")
+        lines += _table_lines(table, items)
+    return "\n".join(lines) + "\n"
