@@ -315,7 +315,7 @@ def traction_fit_toml(traction_fit, records_file=None, header=()) -> str:
     ...     cal = calibrate_traction(default_case(), rec, "trapezoidal", "K, internal_loss")
     >>> text = traction_fit_toml(cal)
     >>> print(next(ln for ln in text.splitlines() if ln.startswith("K =")).split("#")[1])
-     m; standard error 0.0002344; 95 % interval [0.0396533, 0.0405768]
+     m; standard error 0.0003427; 95 % interval [0.0394512, 0.0408014]
     >>> tomllib.loads(text)["track"]["internal_loss"] == cal.case.track.internal_loss
     True
     """
