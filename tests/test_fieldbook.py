@@ -260,6 +260,7 @@ def test_35000_points_write_in_reasonable_time_and_charts_are_thinned(tmp_path):
     assert wb["Records"].print_area.endswith(f"${3 + fieldbook.PRINT_RECORDS}")
     k = math.ceil(35_000 / fieldbook.CHART_POINTS)
     assert wb["Chart data"].max_row == 3 + 2 * len(range(0, 35_000, k))
+    assert wb["Chart data"].print_area.endswith(f"${3 + fieldbook.PRINT_RECORDS}")
     assert f"every {k}th of 35,000 points" in str(wb["Charts"]._charts[0].title.tx.rich.p[0].r[0].t)
 
 

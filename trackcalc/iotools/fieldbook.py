@@ -278,7 +278,8 @@ def _chart_data_sheet(ws, points, variants):
     _start(ws, widths, "A4")
     ws.append([cells("The points the charts draw (values; every k-th point of the Records "
                      "sheet where there are many)", "title")])
-    ws.append([cells("residual = measured − model [kN]", "note")])
+    ws.append([cells("residual = measured − model [kN]; the print area holds at most the first "
+                     f"{PRINT_RECORDS:,} rows", "note")])
     heads = ["quantity", "weight W [kN]", "line of the file", "slip i [-]", "measured [kN]"]
     heads += [f"residual {v.label} [kN]" for v in variants]
     _append(ws, 3, [cells(h, "header") for h in heads],
@@ -302,7 +303,9 @@ def _chart_data_sheet(ws, points, variants):
                            *[cells(x[i], "kn") for x in res]])
                 r += 1
             blocks[(q, float(w))] = (first, r - 1, k, n)
-    _finish(ws, f"A1:{_col(len(heads))}{max(r - 1, 3)}", title_rows="3:3")
+    # like Records, it prints its first PRINT_RECORDS rows: the charts are the print of it
+    _finish(ws, f"A1:{_col(len(heads))}{max(min(r - 1, 3 + PRINT_RECORDS), 3)}",
+            title_rows="3:3")
     return blocks
 
 
