@@ -110,3 +110,48 @@ def test_compare_refuses_records_that_are_not_traction_records(tmp_path, capsys)
     code = cli.main(["compare", str(case), str(sample_records("sinkage"))])
     _, err = capsys.readouterr()
     assert code == 2 and "missing column: slip" in err and err.count("\n") == 1
+
+
+def test_fit_traction_writes_the_keys_the_case_and_the_reports(field, tmp_path, capsys):
+    keys, case_out, points = tmp_path / "keys.toml", tmp_path / "cal.toml", tmp_path / "p.csv"
+    code = cli.main(["fit-traction", str(field["case"]), str(field["csv"]), "--free",
+                     "K,internal_loss", "--toml", str(keys), "--case-toml", str(case_out),
+                     "-o", str(points)])
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    text = keys.read_text(encoding="utf-8")
+    assert "[soil]\nK = " in text and "[track]\ninternal_loss = " in text
+    assert "standard error" in text and "95 % interval" in text
+    assert "Made by: trackcalc fit-traction" in text
+    from trackcalc import load_case
+
+    cal = load_case(case_out)
+    k = float(re.search(r"^K = (\S+)", text, re.M).group(1))
+    assert cal.soil.K == k and abs(k - 0.040) < 0.001
+    df = pd.read_csv(points, comment="#")
+    assert len(df) == 2 * (field["n"] - field["braking"] - field["above"]) - field["lost"]
+    np.testing.assert_allclose(df["trapezoidal_residual_N"],
+                               df["measured_N"] - df["trapezoidal_N"], rtol=0, atol=1e-6)
+    # a second run refuses to overwrite, before any work, and leaves the files as they were
+    before = keys.read_bytes()
+    code = cli.main(["fit-traction", str(field["case"]), str(field["csv"]), "--free", "K",
+                     "--toml", str(keys)])
+    _, err = capsys.readouterr()
+    assert code == 2 and "exists; use --force" in err and keys.read_bytes() == before
+
+
+def test_compare_writes_a_workbook_and_a_plot(tmp_path, capsys):
+    import openpyxl
+
+    case = tmp_path / "case.toml"
+    case.write_text(default_case_text(), encoding="utf-8")
+    book, png = tmp_path / "report.xlsx", tmp_path / "plot.png"
+    code = cli.main(["compare", str(case), str(sample_records("traction")), "--model",
+                     "uniform,trapezoidal", "-o", str(book), "-o", str(png)])
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    assert f"wrote {book}" in out and f"wrote {png}" in out
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    wb = openpyxl.load_workbook(book)
+    assert {"Summary", "Records"} <= set(wb.sheetnames)
+    wb.close()

@@ -31,8 +31,8 @@ from .core.errors import (
 from .core.version import __version__
 
 if TYPE_CHECKING:  # the names below are imported on first use (__getattr__)
-    from .iotools.casefile import default_case, default_case_text, parse_case
     from .analysis import calibrate_traction, compare_traction
+    from .iotools.casefile import default_case, default_case_text, parse_case
     from .iotools.load import load_case
     from .iotools.traction import read_traction_records
     from .models import MODELS, RESULT_COLUMNS, Case, contact_profile, sweep
@@ -42,8 +42,8 @@ _compat.install()
 __all__ = [
     "Case", "default_case", "default_case_text", "load_case", "parse_case", "sweep",
     "contact_profile", "MODELS", "RESULT_COLUMNS", "read_traction_records", "compare_traction",
-    "calibrate_traction", "TrackcalcError", "InputError", "CaseFileError", "SolverError", "PlausibilityWarning",
-    "__version__",
+    "calibrate_traction", "TrackcalcError", "InputError", "CaseFileError", "SolverError",
+    "PlausibilityWarning", "__version__",
 ]
 
 #: Public names that live in the layers below, and the module of each: they are

@@ -556,6 +556,12 @@ def _cmd_fit_traction(args, outputs: _Outputs) -> int:
     for out in args.output or []:
         outputs.add("-o", out, suffixes=_REPORT_SUFFIXES)
     out_toml = _toml_target(args, outputs)
+    out_case = None
+    if args.case_toml:
+        out_case = Path(args.case_toml)
+        if out_case.exists() and not args.force:
+            raise CaseFileError(f"--case-toml {out_case} exists; use --force to overwrite it")
+        outputs.add("--case-toml", out_case)
     from .analysis.calibrate import LOSSES, calibrate_traction
 
     if args.loss not in LOSSES:
@@ -585,14 +591,17 @@ def _cmd_fit_traction(args, outputs: _Outputs) -> int:
     _say("after calibration:")
     _say(fit.calibrated.summary())
     _print_fit_warnings(caught)
-    if out_toml is not None:
+    if out_toml is not None or out_case is not None:
         import shlex
 
-        from .iotools.soiltoml import traction_fit_toml
+        from .iotools.soiltoml import traction_case_toml, traction_fit_toml
 
-        text = traction_fit_toml(fit, records=str(args.records), command="trackcalc " + " ".join(
-            shlex.quote(a) for a in args.argv))
-        outputs.write(out_toml, lambda tmp: tmp.write_text(text, encoding="utf-8"))
+        header = ("Made by: trackcalc " + " ".join(shlex.quote(a) for a in args.argv),)
+        for target, make in ((out_toml, traction_fit_toml), (out_case, traction_case_toml)):
+            if target is not None:
+                text = make(fit, records_file=str(args.records), header=header)
+                outputs.write(target, lambda tmp, text=text: tmp.write_text(text,
+                                                                            encoding="utf-8"))
     _write_reports(outputs, fit.calibrated, fit)
     for out in outputs.commit():
         _say(f"wrote {out}")
@@ -690,6 +699,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="fit the means of this many slip bins per weight, quantity and run")
     _add_report_output(p)
     _add_fit_output(p)
+    p.add_argument("--case-toml", metavar="CASE.toml",
+                   help="write the whole case with the calibrated values put in, a case file "
+                        "that trackcalc run reads")
     p.set_defaults(func=_cmd_fit_traction)
     p = sub.add_parser("app", help="open the dashboard in the browser (needs the app extra)")
     p.add_argument("case", nargs="?",
