@@ -219,3 +219,58 @@ def test_mutated_case_files_through_the_command_line(tmp_path, capsys):
             df = __import__("pandas").read_csv(out)
             assert np.isfinite(df[trackcalc.RESULT_COLUMNS[1:]].to_numpy(dtype=float)).all()
     assert codes[0] > 10 and codes[2] > 30, codes
+
+
+def mutate_traction(text: str, rng: random.Random) -> str:
+    """mutate_csv, plus the header's units and field-like values (weights, huge slips)."""
+    text = mutate_csv(text, rng)
+    lines = text.splitlines()
+    head = next(k for k, ln in enumerate(lines) if ln and not ln.startswith("#"))
+    r = rng.random()
+    if r < 0.08:  # a unit nobody knows, or a column twice
+        lines[head] = lines[head].replace(rng.choice(["_kN", "_pct", "weight_kN"]),
+                                          rng.choice(["_lbf", "", "_kN,drawbar_pull_N"]), 1)
+    elif r < 0.16:
+        data = [k for k in range(head + 1, len(lines)) if lines[k]]
+        k = rng.choice(data)
+        cells = lines[k].split(",")
+        if len(cells) >= 3:  # the weight: zero, negative, absurd
+            cells[2] = rng.choice(["0", "-24", "1e12", "0.0001", "nan"])
+            lines[k] = ",".join(cells)
+    return "\n".join(lines) + "\n"
+
+
+def test_mutated_traction_records(tmp_path):
+    """Mutated traction records through the reader, a comparison of two models and a
+    calibration: a one-line error, or finite metrics and estimates."""
+    from trackcalc.analysis import calibrate_traction, compare_traction
+    from trackcalc.iotools.traction import read_traction_records
+
+    rng = random.Random(f"{SEED}-traction")
+    base = sample_records("traction").read_text(encoding="utf-8")
+    case = trackcalc.default_case()
+    outcomes = {"refused": 0, "computed": 0}
+    for k in range(120):
+        text = mutate_traction(base, rng)
+        path = tmp_path / f"traction_{k}.csv"
+        path.write_text(text, encoding="utf-8")
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", RuntimeWarning)
+            warnings.simplefilter("ignore", UserWarning)  # FitWarning: allowed
+            try:
+                rec = read_traction_records(path)
+                cmp = compare_traction(case, rec, ["uniform", "trapezoidal"])
+                fit = calibrate_traction(case, rec, "uniform", "K") if k % 4 == 0 else None
+            except TrackcalcError as exc:
+                assert "\n" not in str(exc), str(exc)
+                outcomes["refused"] += 1
+                continue
+            except Exception as exc:  # noqa: BLE001
+                pytest.fail(f"traction mutation {k} ({type(exc).__name__}: {exc}):\n{text}")
+        outcomes["computed"] += 1
+        cols = [c for c in cmp.points if c.endswith("_N")]
+        assert np.isfinite(cmp.points[cols].to_numpy()).all(), k
+        assert np.isfinite(cmp.metrics["rmse_N"]).all(), k
+        if fit is not None:
+            assert np.isfinite(fit.fit.estimates).all(), k
+    assert outcomes["refused"] > 5 and outcomes["computed"] > 60, outcomes
