@@ -8,7 +8,7 @@ Issue 11's goals on this machine: three parameters of the trapezoidal model
 in at most 10 s, of the flexible model in at most 120 s.  The records are
 made by :func:`trackcalc.analysis.synthetic.synthetic_traction` from the
 default case with K = 40 mm, c_a = 3.0 kPa and internal_loss = 0.05 (the
-default case has 25 mm, 2.69 kPa and 0.03), slips uniform in [0.5 %, 50 %],
+default case has 25 mm, 2.69 kPa and 0.03) with the model being timed, slips uniform in [0.5 %, 50 %],
 noise 300 N on the drawbar pull and 200 N on the tractive effort, at two
 loads (24 and 30 kN, half the points each), written to a CSV with 1 % NaN
 drawbar pulls and 2 % negative slips, as a field logger gives them.
@@ -43,14 +43,14 @@ TRUTH = {"soil__K": "40 mm", "soil__c_a": "3.0 kPa", "track__internal_loss": 0.0
 FREE = "K,c_a,internal_loss"
 
 
-def make_file(path: Path, n: int, seed: int = 11) -> None:
-    """Write ``n`` synthetic points with NaNs and negative slips to ``path`` (CSV)."""
+def make_file(path: Path, n: int, seed: int = 11, model: str = "trapezoidal") -> None:
+    """Write ``n`` synthetic points of ``model`` with NaNs and negative slips to ``path``."""
     rng = np.random.default_rng(seed)
     truth = trackcalc.default_case().replace(**TRUTH)
     frames = []
     for k, w in enumerate((24e3, 30e3)):
         slip = rng.uniform(0.005, 0.5, n // 2 + (n % 2 if k == 0 else 0))
-        frames.append(synthetic_traction(truth.replace(vehicle__weight=w), "trapezoidal", slip,
+        frames.append(synthetic_traction(truth.replace(vehicle__weight=w), model, slip,
                                          seed=seed + k, test=f"load{k + 1}"))
     df = pd.concat(frames, ignore_index=True)
     lost = rng.random(len(df)) < 0.01
@@ -69,12 +69,13 @@ def main(argv=None) -> int:
         path = Path(tmp) / "field.csv"
         case_path = Path(tmp) / "case.toml"
         case_path.write_text(default_case_text(), encoding="utf-8")
-        make_file(path, args.points)
-        t0 = time.perf_counter()
-        rec = read_traction_records(path)
-        t_read = time.perf_counter() - t0
-        print(f"{args.points} points: read in {t_read:.2f} s; {rec.report().splitlines()[0]}")
         for model in args.models.split(","):
+            make_file(path, args.points, model=model)  # records of the model itself
+            t0 = time.perf_counter()
+            rec = read_traction_records(path)
+            t_read = time.perf_counter() - t0
+            print(f"{model}: {args.points} points read in {t_read:.2f} s; "
+                  f"{rec.report().splitlines()[0].split(': ', 1)[1]}")
             t0 = time.perf_counter()
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", FitWarning)
