@@ -46,9 +46,8 @@ from ..core.version import __version__
 from ..fitting.bevameter import _display
 from .atomic import write_atomic
 from .workbook import (
-    _CHART_COLS,
-    _CHART_ROWS,
     _LINE_HEIGHT,
+    _chart_grid,
     _col,
     _page_setup,
     _scatter,
@@ -382,14 +381,8 @@ def _charts_sheet(ws, ws_data, ws_curves, points, variants, blocks, curve_rows, 
             rch.legend.legendEntry = [LegendEntry(idx=i, delete=True)
                                       for i in range(len(rch.series)) if i % len(qb)]
         charts.append(rch)
-    for n_ch, ch in enumerate(charts):
-        r = 3 + _CHART_ROWS * (n_ch // 2)
-        c = 1 + _CHART_COLS * (n_ch % 2)
-        ws.add_chart(ch, f"{_col(c)}{r}")
-    chart_rows = (len(charts) + 1) // 2
-    last_row = 2 + _CHART_ROWS * chart_rows
-    breaks = [1 + _CHART_ROWS * k for k in range(2, chart_rows, 2)]
-    _finish(ws, f"A1:{_col(2 * _CHART_COLS)}{last_row}", row_breaks=breaks)
+    area, breaks = _chart_grid(ws, charts)
+    _finish(ws, area, row_breaks=breaks)
     return charts
 
 

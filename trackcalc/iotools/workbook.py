@@ -1602,17 +1602,26 @@ def _write_charts(ws_chart, ws_res, blocks):
         ch.series.append(_series(ws_res, eta, b.col, b.first, b.last, model,
                                  model_hex(model, n), MODEL_DASHES.get(model, "solid")))
     charts.append(ch)
+    area, breaks = _chart_grid(ws_chart, charts)
+    _page_setup(ws_chart, area, row_breaks=breaks)
+    return charts
+
+
+def _chart_grid(ws, charts):
+    """Anchor ``charts`` on ``ws`` two to a row; return the print area and the page breaks.
+
+    Two chart rows to a page: a page break after every second one, a row above
+    the next chart (a chart anchored on the first row of a page draws its
+    frame on the page before).
+    """
     for n, ch in enumerate(charts):
         r = 3 + _CHART_ROWS * (n // 2)
         c = 1 + _CHART_COLS * (n % 2)
-        ws_chart.add_chart(ch, f"{_col(c)}{r}")
+        ws.add_chart(ch, f"{_col(c)}{r}")
     chart_rows = (len(charts) + 1) // 2
     last_row = 2 + _CHART_ROWS * chart_rows
-    # two chart rows to a page: a page break after every second one, a row above the next
-    # chart (a chart anchored on the first row of a page draws its frame on the page before)
     breaks = [1 + _CHART_ROWS * k for k in range(2, chart_rows, 2)]
-    _page_setup(ws_chart, f"A1:{_col(2 * _CHART_COLS)}{last_row}", row_breaks=breaks)
-    return charts
+    return f"A1:{_col(2 * _CHART_COLS)}{last_row}", breaks
 
 
 def _data_format(column: str) -> str:
