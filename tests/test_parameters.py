@@ -362,6 +362,9 @@ def test_the_default_case_and_the_data_files_are_typical():
     case = trackcalc.default_case()
     for p in TYPICAL:
         value = getattr(getattr(case, p.table), p.key)
+        if value is None:  # an optional key the default case leaves out ([vehicle] speed)
+            assert p.optional, p.key
+            continue
         assert p.typical[0] <= value <= p.typical[1], p.key
     for row in terrain_values():  # Wong's Table 2.3 and the lunar soils
         for key in ("n", "k_phi", "c", "phi"):

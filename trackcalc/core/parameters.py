@@ -20,7 +20,7 @@ from .errors import InputError
 from .units import SI_UNITS, parse_number, to_si
 
 __all__ = ["Parameter", "PARAMETERS", "FIT_QUANTITIES", "MODEL_NAMES", "SINKAGE_MODES",
-           "EXIT_RULES", "spec", "parameter", "by_key"]
+           "EXIT_RULES", "SHEAR_LAWS", "INTERNAL_RESISTANCE_RULES", "spec", "parameter", "by_key"]
 
 #: Models that :func:`trackcalc.sweep` knows.
 MODEL_NAMES = ("uniform", "trapezoidal", "rigid", "flexible")
@@ -30,6 +30,14 @@ SINKAGE_MODES = ("equilibrium", "chapter")
 
 #: Exit-angle rules of the flexible track (trackcalc.equations.geometry).
 EXIT_RULES = ("ratio", "okello", "karafiath")
+
+#: Which shear law acts between track and soil: rubber on soil (c_a, delta, eq. 4.1)
+#: or soil on soil (c, phi, eq. 2.11: lugs or steel grousers that shear the soil).
+SHEAR_LAWS = ("rubber", "soil")
+
+#: How the running gear's internal resistance is found: the chapter's fraction of
+#: the tractive effort (section 4.6) or Wong's empirical rule in weight and speed.
+INTERNAL_RESISTANCE_RULES = ("fraction", "wong")
 
 
 @dataclass(frozen=True)
@@ -366,6 +374,12 @@ PARAMETERS: tuple[Parameter, ...] = (
        label="centre of gravity ahead e", source=_TRANSFER, **_M),
     _P("vehicle", "drawbar_height", "h", "length", "hitch height above the contact surface",
        0.0, 0, None, label="drawbar height h", source=_TRANSFER, typical=(0.02, 2.5), **_M),
+    # m/s inside; a case file may write "12 km/h"
+    _P("vehicle", "speed", "V", "speed",
+       'travel speed; needed by [track] internal_resistance = "wong"', _OPT, 0, None,
+       label="travel speed V", display_unit="km/h", scale=1.0 / 3.6,
+       source="Wong's internal resistance of tracks (as MODEL-NOTES reports it)",
+       typical=(0.01, 30.0)),
     _P("track", "width", "b", "length", "track width", None, 0, None, lo_open=True,
        label="track width b", source="eq. 4.3", typical=(0.1, 2.0), **_M),
     _P("track", "contact_length", "L", "length", "contact length of one track", None, 0, None,
@@ -388,6 +402,16 @@ PARAMETERS: tuple[Parameter, ...] = (
     _P("track", "internal_loss", "f_i", "dimensionless",
        "internal losses, fraction of tractive effort (section 4.6)", 0.03, 0, 1, hi_open=True,
        label="internal loss f_i", source="chapter section 4.6", **_ONE),
+    _P("track", "internal_resistance", "", "choice",
+       'internal resistance of the running gear: "fraction" (f_i F_t, section 4.6) or "wong" '
+       "(W [t] (222 + 3 V [km/h]) N for the vehicle; needs [vehicle] speed)", "fraction",
+       choices=INTERNAL_RESISTANCE_RULES, label="internal resistance rule",
+       source="section 4.6 (fraction); Wong's empirical rule for tracks (wong)", **_TEXT),
+    _P("track", "shear", "", "choice",
+       'shear law on the track: "rubber" (c_a + p tan δ, eq. 4.1) or "soil" (c + p tan φ, '
+       "eq. 2.11; lugs or steel grousers shearing soil on soil; needs [soil] c and phi)",
+       "rubber", choices=SHEAR_LAWS, label="shear law",
+       source="eq. 4.1 (rubber), eq. 2.11 (soil); Table 4.1 gives both", **_TEXT),
     _P("track", "sinkage", "", "choice",
        "rigid/flexible: wheel sinkage from force and moment balance, or from eqs. 4.19/4.20",
        "equilibrium", choices=SINKAGE_MODES, label="sinkage",

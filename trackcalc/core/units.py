@@ -35,6 +35,7 @@ SI_UNITS = {
     "force": "N",
     "angle": "deg",
     "dimensionless": "-",
+    "speed": "m/s",
     "bekker_kc": "N/m^(n+1)",
     "bekker_kphi": "N/m^(n+2)",
 }
@@ -50,6 +51,7 @@ LIKELY_UNITS: dict[str, tuple[tuple[str, float], ...]] = {
     "pressure": (("kPa", 1e3), ("Pa", 1.0), ("MPa", 1e6)),
     "angle": (("rad", 180.0 / math.pi), ("deg", 1.0)),
     "dimensionless": (("%", 1e-2),),
+    "speed": (("km/h", 1.0 / 3.6), ("m/s", 1.0)),
     "bekker_kc": (("kN/m^(n+1)", 1e3), ("N/m^(n+1)", 1.0)),
     "bekker_kphi": (("kN/m^(n+2)", 1e3), ("N/m^(n+2)", 1.0)),
 }
@@ -126,6 +128,7 @@ _TARGET = {
     "force": "N",
     "angle": "degree",
     "dimensionless": "dimensionless",
+    "speed": "m/s",
 }
 
 

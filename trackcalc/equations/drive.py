@@ -2,7 +2,8 @@ r"""The friction drive between wheel and track, and internal track losses (4.6).
 
 The track is driven by friction on its inner surface, like a belt on a
 pulley: the most the drive transmits is the belt-friction limit of eq. 4.32,
-corrected; the internal losses are a fixed fraction of the tractive effort.
+corrected; the internal losses are a fixed fraction of the tractive effort
+(the chapter), or Wong's empirical rule in the vehicle's weight and speed.
 
 Notes
 -----
@@ -32,8 +33,9 @@ from __future__ import annotations
 import numpy as np
 
 from ..core.errors import check_range
+from ..core.units import STANDARD_GRAVITY
 
-__all__ = ["friction_drive_limit", "internal_resistance"]
+__all__ = ["friction_drive_limit", "internal_resistance", "wong_running_gear_resistance"]
 
 
 def friction_drive_limit(pretension, friction_coefficient, wrap_angle=180.0):
@@ -108,3 +110,50 @@ def internal_resistance(tractive_effort, loss_fraction=0.03):
     """
     f = check_range("internal_loss", loss_fraction, 0, 1, hi_open=True)
     return f * np.asarray(tractive_effort, dtype=float)
+
+
+def wong_running_gear_resistance(vehicle_weight, speed):
+    r"""Internal resistance of a tracked vehicle's running gear, Wong's empirical rule.
+
+    Parameters
+    ----------
+    vehicle_weight : array_like
+        weight of the whole vehicle W, > 0 [N]
+    speed : array_like
+        travel speed V, >= 0 [m/s]
+
+    Returns
+    -------
+    R_in : ndarray
+        internal resistance of the vehicle's running gear, all tracks together [N]
+
+    Notes
+    -----
+    With the mass :math:`m = W/(1000\,g_n)` in metric tonnes and the speed
+    :math:`V_{km/h} = 3.6\,V` in km/h:
+
+    .. math:: R_{in}\,[\mathrm{N}] = m\,[\mathrm{t}]\,\left(222 + 3\,V\,[\mathrm{km/h}]\right)
+
+    An empirical line for the internal resistance of track systems, as
+    MODEL-NOTES reports it from Wong's *Theory of Ground Vehicles*; the
+    source's page, its fitting range of speeds and whether it was stated
+    for steel-link or rubber tracks could not be checked here
+    (docs/model.md, D-internal).  It does not depend on the tractive
+    effort: at zero thrust the vehicle still has this resistance.  For one
+    track divide by the number of tracks.
+
+    References
+    ----------
+    .. [1] J. Y. Wong, Theory of Ground Vehicles (Wiley), as reported in the
+       project's MODEL-NOTES.
+
+    Examples
+    --------
+    A 24 kN vehicle (2.4473 t) at 12 km/h: 2.4473 x (222 + 36) N.
+
+    >>> round(float(wong_running_gear_resistance(24e3, 12 / 3.6)), 3)
+    631.408
+    """
+    W = check_range("weight", vehicle_weight, 0, lo_open=True, unit="N")
+    V = check_range("speed", speed, 0, unit="m/s")
+    return (W / STANDARD_GRAVITY / 1000.0) * (222.0 + 3.0 * (V * 3.6))

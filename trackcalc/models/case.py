@@ -10,15 +10,16 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from ..core.errors import InputError
 from ..core.parameters import MODEL_NAMES, spec
-from ..equations.soil import bekker_modulus
+from ..equations.soil import bekker_modulus, mohr_coulomb_shear_strength, rubber_friction_limit
 
-__all__ = ["Soil", "Vehicle", "Track", "Run", "Case", "check_case", "make_run", "MAX_SLIPS"]
+__all__ = ["Soil", "Vehicle", "Track", "Run", "Case", "ShearLaw", "track_shear", "check_case",
+           "make_run", "MAX_SLIPS"]
 
 #: Most slips one sweep computes (10,001: a step of 1e-4 over the whole range).
 MAX_SLIPS = 10_001
@@ -50,6 +51,7 @@ class Vehicle:
     tracks: int = 2
     cg_ahead: float = 0.0
     drawbar_height: float = 0.0
+    speed: float | None = None  # [m/s]; needed by internal_resistance = "wong"
 
 
 @dataclass(frozen=True)
@@ -64,11 +66,74 @@ class Track:
     drive_friction: float
     wrap_angle: float = 180.0
     internal_loss: float = 0.03
+    internal_resistance: str = "fraction"
+    shear: str = "rubber"
     sinkage: str = "equilibrium"
     tilt: float | None = None  # None: from weight transfer ("auto") [deg]
     exit_rule: str = "ratio"
     exit_ratio: float = 1.0 / 3.0
     okello_C: float = 1.0 / 3.0
+
+
+class ShearLaw(NamedTuple):
+    """The Coulomb line that acts between a track and the soil (eqs. 4.1, 2.11).
+
+    Attributes: ``law`` (``"rubber"`` or ``"soil"``, the case's ``[track]
+    shear``), ``cohesion`` [Pa] and ``angle`` [deg] of the line
+    ``tau_max = cohesion + p tan(angle)``, and ``keys``, the two ``[soil]``
+    keys they come from (``("c_a", "delta")`` or ``("c", "phi")``).
+    """
+
+    law: str
+    cohesion: float
+    angle: float
+    keys: tuple[str, str]
+
+    def strength(self, pressure):
+        """The shear strength at a normal pressure [Pa]: eq. 4.1 or eq. 2.11."""
+        if self.law == "soil":
+            return mohr_coulomb_shear_strength(pressure, self.cohesion, self.angle)
+        return rubber_friction_limit(pressure, self.cohesion, self.angle)
+
+
+def track_shear(soil: Soil, track: Track) -> ShearLaw:
+    """Which cohesion and friction angle act on this track: the one answer every model uses.
+
+    ``[track] shear = "rubber"`` (the default): the rubber–soil friction
+    ``c_a + p tan(delta)`` of eq. 4.1; ``"soil"``: the soil's own shear
+    strength ``c + p tan(phi)`` (Mohr–Coulomb, eq. 2.11), for lugs or steel
+    grousers that shear soil on soil.  Either line enters the same laws
+    (eq. 4.2 with the case's K).
+
+    Raises
+    ------
+    InputError
+        for ``shear = "soil"`` on a soil without ``c`` or ``phi``.
+
+    Examples
+    --------
+    >>> from trackcalc import default_case
+    >>> case = default_case()
+    >>> track_shear(case.soil, case.track)
+    ShearLaw(law='rubber', cohesion=2690.0, angle=29.9, keys=('c_a', 'delta'))
+    >>> soil_track = dataclasses.replace(case.track, shear="soil")
+    >>> track_shear(case.soil, soil_track)[1:3]
+    (2590.0, 31.1)
+    """
+    if track.shear == "rubber":
+        return ShearLaw("rubber", soil.c_a, soil.delta, ("c_a", "delta"))
+    if track.shear != "soil":
+        raise InputError(f"[track] shear = {track.shear!r} is not one of "
+                         f"{', '.join(spec('track')['shear'].choices)}")
+    missing = [k for k in ("c", "phi") if getattr(soil, k) is None]
+    if missing:
+        raise InputError(
+            "[track] shear = 'soil' needs [soil] c and [soil] phi (the soil's cohesion and "
+            "internal friction angle, eq. 2.11); missing: "
+            + " and ".join(f"[soil] {k}" for k in missing)
+            + ". Give them in the [soil] table, or fill them from Table 4.1 "
+            "(table_4_1_water_content) or a named soil (from_soil)")
+    return ShearLaw("soil", soil.c, soil.phi, ("c", "phi"))
 
 
 @dataclass(frozen=True)
@@ -119,6 +184,11 @@ class Case:
     def track_load(self) -> float:
         """Vertical load on one track, W / tracks [N]."""
         return self.vehicle.weight / self.vehicle.tracks
+
+    @property
+    def shear_law(self) -> ShearLaw:
+        """The cohesion and angle that act on the track (:func:`track_shear`)."""
+        return track_shear(self.soil, self.track)
 
     def replace(self, **changes) -> Case:
         """Return a checked copy with some values changed.
@@ -197,7 +267,10 @@ class Case:
         symbol and the display unit from the parameter registry
         (:data:`trackcalc.core.parameters.PARAMETERS`; its key where it has no
         symbol), the number to six significant digits.  The origin (a path) is left out,
-        so that the text does not depend on where a case file lies.
+        so that the text does not depend on where a case file lies.  The shear
+        law (``shear = soil``), the internal-resistance rule
+        (``internal_resistance = wong``) and the speed are shown only where the
+        case sets them: a default case reads as it did before they existed.
 
         Returns
         -------
@@ -217,15 +290,25 @@ class Case:
           T_0 = 2.5 kN, μ = 0.5, θ_w = 180 deg, f_i = 0.03
           sinkage = equilibrium, β = auto, exit_rule = ratio, exit_ratio = 0.333333, C = 0.333333
         run: uniform, trapezoidal, rigid, flexible at 25 slips from 0 to 0.6
+        >>> other = default_case().replace(track__shear="soil", vehicle__speed="12 km/h",
+        ...                                track__internal_resistance="wong")
+        >>> for line in other.summary().splitlines()[4:9]:
+        ...     print(line)
+        vehicle: W = 24 kN, n_t = 2, e = 0.1 m, h = 0.4 m, V = 12 km/h
+        track: b = 0.4 m, L = 1.5 m, r = 0.3 m, l_w = 1.2 m
+          T_0 = 2.5 kN, μ = 0.5, θ_w = 180 deg, f_i = 0.03
+          sinkage = equilibrium, β = auto, exit_rule = ratio, exit_ratio = 0.333333, C = 0.333333
+          shear = soil, internal_resistance = wong
         """
         groups = (
             ("soil", ("c_a", "delta", "K")),
             ("soil", ("k_c", "k_phi", "n")),
             ("soil", ("c", "phi", "table_4_1_water_content", "from_soil")),
-            ("vehicle", ("weight", "tracks", "cg_ahead", "drawbar_height")),
+            ("vehicle", ("weight", "tracks", "cg_ahead", "drawbar_height", "speed")),
             ("track", ("width", "contact_length", "wheel_radius", "wheel_spacing")),
             ("track", ("pretension", "drive_friction", "wrap_angle", "internal_loss")),
             ("track", ("sinkage", "tilt", "exit_rule", "exit_ratio", "okello_C")),
+            ("track", ("shear", "internal_resistance")),
         )
 
         def item(table: str, key: str) -> str | None:
@@ -236,6 +319,8 @@ class Case:
                 shown = "auto" if value is None else f"{value:.6g} deg"
             elif value is None or value == "":
                 return None  # an optional key the case leaves out
+            elif key in _SHOWN_WHEN_SET and value == p.default:
+                return None
             elif isinstance(value, str) or p.kind == "int":
                 shown = f"{value}"
             else:  # the registry's display unit ("-" is left out)
@@ -258,6 +343,10 @@ class Case:
         return "\n".join(lines)
 
 
+#: Choices :meth:`Case.summary` shows only when the case does not take the default.
+_SHOWN_WHEN_SET = frozenset({"shear", "internal_resistance"})
+
+
 def check_case(soil: Soil, vehicle: Vehicle, track: Track) -> None:
     """Check what no single key can: the Bekker modulus and where the centre of gravity lies.
 
@@ -266,8 +355,17 @@ def check_case(soil: Soil, vehicle: Vehicle, track: Track) -> None:
     InputError
         where ``k_c/b + k_phi <= 0`` (eq. 2.1 has no positive pressure),
         the wheels overlap (``l_w <= 2r``) or the centre of gravity lies
-        beyond the contact (``|e| >= L/2``).
+        beyond the contact (``|e| >= L/2``); for ``[track] shear = "soil"``
+        without ``[soil] c`` and ``phi``, and ``[track] internal_resistance =
+        "wong"`` without ``[vehicle] speed``.
     """
+    track_shear(soil, track)
+    if track.internal_resistance == "wong" and vehicle.speed is None:
+        p = spec("vehicle")["speed"]
+        raise InputError(
+            "[track] internal_resistance = 'wong' needs [vehicle] speed (the travel speed, "
+            f"valid range {p.range_text()} {p.unit}, e.g. \"12 km/h\"), which the case does "
+            "not give")
     with np.errstate(over="ignore", invalid="ignore"):
         k = float(bekker_modulus(soil.k_c, soil.k_phi, track.width, check=False))
     if not np.isfinite(k):

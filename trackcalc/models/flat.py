@@ -35,7 +35,7 @@ from ..equations.pressure import (
 from ..equations.resistance import compaction_resistance, compaction_resistance_derivative
 from ..equations.soil import bekker_sinkage, bekker_sinkage_derivative
 from .case import Case
-from .results import check_slip, track_result
+from .results import check_slip, internal_terms, track_result
 from .validity import check_load_bearing, check_sinkage
 
 __all__ = ["uniform_track", "trapezoidal_track", "flat_nodes", "linear_nodes"]
@@ -103,11 +103,11 @@ def _linear_state(case: Case, slip, xcp, t, w, basis=None):
     contact is full they give the forces by superposition, without
     integrating again.
     """
-    s, tr = case.soil, case.track
+    s, tr, sh = case.soil, case.track, case.shear_law
     lc, arc, wl, p = linear_nodes(case, xcp, t, w)
     if basis is None:
-        forces = integrate_contact_stresses(arc, arc, 0.0, wl, p, slip[..., None], s.c_a,
-                                            s.delta, s.K, tr.width)
+        forces = integrate_contact_stresses(arc, arc, 0.0, wl, p, slip[..., None],
+                                            sh.cohesion, sh.angle, s.K, tr.width)
     else:
         full = lc.length >= tr.contact_length * (1 - 1e-12)
         ps, pe = lc.p_start[:, None], lc.p_end[:, None]
@@ -117,7 +117,8 @@ def _linear_state(case: Case, slip, xcp, t, w, basis=None):
             parts.append(q[:, 0] + ps[:, 0] * q[:, 1] + pe[:, 0] * q[:, 2])
         if not np.all(full):
             rest = integrate_contact_stresses(arc[~full], arc[~full], 0.0, wl[~full], p[~full],
-                                              slip[~full, None], s.c_a, s.delta, s.K, tr.width)
+                                              slip[~full, None], sh.cohesion, sh.angle, s.K,
+                                              tr.width)
             for q, r in zip(parts, (rest.thrust, rest.vertical, rest.resistance, rest.moment),
                             strict=True):
                 q[~full] = r
@@ -155,20 +156,20 @@ def _trapezoid_superposed(case: Case, i, t, w):
     """
     from scipy.optimize import newton
 
-    s, v, tr = case.soil, case.vehicle, case.track
+    s, v, tr, sh = case.soil, case.vehicle, case.track, case.shear_law
     L, Wt, b = tr.contact_length, case.track_load, tr.width
     alpha = v.drawbar_height / Wt  # d x_cp / dF: metres of x_cp per newton of pull per track
     x = L * t
     # basis: the adhesion alone, then the pressures 1 - x/L and x/L [Pa] without
     # adhesion, so that the parts add without cancelling
     basis = np.stack([np.zeros_like(t), 1.0 - t, t])
-    adhesion = np.array([s.c_a, 0.0, 0.0])[:, None]
-    f = integrate_contact_stresses(x, x, 0.0, L * w, basis, i[:, None, None], adhesion, s.delta,
-                                   s.K, b)
+    adhesion = np.array([sh.cohesion, 0.0, 0.0])[:, None]
+    f = integrate_contact_stresses(x, x, 0.0, L * w, basis, i[:, None, None], adhesion,
+                                   sh.angle, s.K, b)
     Fc, Fs, Fe = f.thrust[:, 0], f.thrust[:, 1], f.thrust[:, 2]
     pbar = uniform_pressure(Wt, b, L)
     limit = friction_drive_limit(tr.pretension, tr.drive_friction, tr.wrap_angle)
-    fi = tr.internal_loss
+    fi, fixed = internal_terms(case)  # R_i = fi F_t + fixed, per track
     # The Newton loop calls the equations without their argument checks: the case
     # has checked the soil (n > 0, k_c/b + k_phi > 0), the centre of pressure is
     # clipped to the middle third, so pmax > 0 and z > 0.
@@ -188,6 +189,8 @@ def _trapezoid_superposed(case: Case, i, t, w):
         z = bekker_sinkage(pmax, *soil_args, check=False)
         Fh = np.where(capped, limit, soil) * (1.0 - fi) - compaction_resistance(
             z, *soil_args, check=False)
+        if fixed:
+            Fh = Fh - fixed
         dsoil = dps * Fs + dpe * Fe
         dpmax = np.where(ps >= pe, dps, dpe)
         dR = (compaction_resistance_derivative(z, *soil_args, check=False)

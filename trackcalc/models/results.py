@@ -12,11 +12,16 @@ from __future__ import annotations
 import numpy as np
 
 from ..core.errors import InputError, check_range
-from ..equations.drive import friction_drive_limit, internal_resistance
+from ..equations.drive import (
+    friction_drive_limit,
+    internal_resistance,
+    wong_running_gear_resistance,
+)
 from ..equations.performance import drawbar_pull
 from .case import Case
 
-__all__ = ["RESULT_COLUMNS", "DIAGNOSTIC_COLUMNS", "track_result", "check_slip"]
+__all__ = ["RESULT_COLUMNS", "DIAGNOSTIC_COLUMNS", "track_result", "internal_terms",
+           "track_internal_resistance", "check_slip"]
 
 #: Diagnostic columns after :data:`RESULT_COLUMNS`: (result key, column, is a
 #: force summed over the tracks).  A model fills those it has; in a sweep of
@@ -61,7 +66,7 @@ def track_result(case: Case, soil_thrust, external, extra):
     tr = case.track
     limit = friction_drive_limit(tr.pretension, tr.drive_friction, tr.wrap_angle)
     thrust = np.minimum(soil_thrust, limit)
-    internal = internal_resistance(thrust, tr.internal_loss)
+    internal = track_internal_resistance(case, thrust)
     out = {
         "tractive_effort": thrust,
         "external_resistance": external,
@@ -72,6 +77,41 @@ def track_result(case: Case, soil_thrust, external, extra):
     }
     out.update(extra)
     return out
+
+
+def internal_terms(case: Case) -> tuple[float, float]:
+    """One track's internal resistance as ``R_i = f F_t + R_0``: the pair ``(f, R_0)``.
+
+    ``[track] internal_resistance = "fraction"`` (the default): ``(f_i, 0)``,
+    the chapter's fraction of the tractive effort (section 4.6);
+    ``"wong"``: ``(0, R_in / n_t)``, Wong's running-gear resistance of the
+    vehicle at ``[vehicle] speed``, shared by its tracks
+    (:func:`~trackcalc.equations.drive.wong_running_gear_resistance`).
+
+    Examples
+    --------
+    >>> from trackcalc import default_case
+    >>> internal_terms(default_case())
+    (0.03, 0.0)
+    >>> case = default_case().replace(track__internal_resistance="wong", vehicle__speed="12 km/h")
+    >>> f, R0 = internal_terms(case)
+    >>> f, round(R0, 3)
+    (0.0, 315.704)
+    """
+    tr, v = case.track, case.vehicle
+    if tr.internal_resistance == "wong":
+        if v.speed is None:
+            raise InputError("[track] internal_resistance = 'wong' needs [vehicle] speed")
+        return 0.0, float(wong_running_gear_resistance(v.weight, v.speed)) / v.tracks
+    return tr.internal_loss, 0.0
+
+
+def track_internal_resistance(case: Case, thrust):
+    """Internal resistance of one track at each tractive effort [N] (:func:`internal_terms`)."""
+    if case.track.internal_resistance == "wong":
+        _, fixed = internal_terms(case)
+        return np.full(np.shape(thrust), fixed)
+    return internal_resistance(thrust, case.track.internal_loss)
 
 
 

@@ -16,7 +16,6 @@ from ..equations.performance import (
 )
 from ..equations.soil import (
     bekker_sinkage,
-    rubber_friction_limit,
     shear_stress_development,
 )
 from .case import MAX_SLIPS, Case
@@ -161,7 +160,7 @@ def contact_profile(case: Case, model: str, slip: float, sinkage=None) -> pd.Dat
         wl, wp, p = prof.w[0], prof.wp[0], p[0]
         x = prof.x_origin[0] + horiz
     j = shear_displacement(arc, horiz, i)
-    tau = shear_stress_development(rubber_friction_limit(p, s.c_a, s.delta), j, s.K)
+    tau = shear_stress_development(case.shear_law.strength(p), j, s.K)
     return pd.DataFrame({
         "x_m": x, "l_m": arc, "z_m": z, "theta_rad": np.asarray(theta, dtype=float),
         "weight_m": wl, "pressure_weight_m": wp, "pressure_Pa": p,

@@ -178,8 +178,10 @@ def _rigid_state(case: Case, slip, zf, zre, rule):
     beta = tilt_angle_rad(zf, zre, L)
     prof = rigid_profile(zf, beta, L, rule)
     p = bekker_pressure(prof.z, s.k_c, s.k_phi, s.n, tr.width)
-    f = integrate_contact_stresses(prof.l, prof.x, prof.theta, prof.w, p, slip[:, None], s.c_a,
-                                   s.delta, s.K, tr.width, pressure_weights=prof.wp)
+    sh = case.shear_law
+    f = integrate_contact_stresses(prof.l, prof.x, prof.theta, prof.w, p, slip[:, None],
+                                   sh.cohesion, sh.angle, s.K, tr.width,
+                                   pressure_weights=prof.wp)
     z0 = np.maximum(zf, 0.0)
     external = f.resistance + compaction_resistance(z0, s.k_c, s.k_phi, s.n, tr.width)
     out = track_result(case, f.thrust, external, {
@@ -206,8 +208,10 @@ def _flexible_state(case: Case, slip, zf, zr, rule):
     prof = flexible_profile(zf, zr, tr.wheel_radius, tr.wheel_spacing, rule, tr.exit_rule,
                             tr.exit_ratio, tr.okello_C)
     p = bekker_pressure(prof.z, s.k_c, s.k_phi, s.n, tr.width)
-    f = integrate_contact_stresses(prof.l, prof.x, prof.theta, prof.w, p, slip[:, None], s.c_a,
-                                   s.delta, s.K, tr.width, pressure_weights=prof.wp)
+    sh = case.shear_law
+    f = integrate_contact_stresses(prof.l, prof.x, prof.theta, prof.w, p, slip[:, None],
+                                   sh.cohesion, sh.angle, s.K, tr.width,
+                                   pressure_weights=prof.wp)
     info = prof.info
     out = track_result(case, f.thrust, f.resistance, {
         "vertical_force": f.vertical,
