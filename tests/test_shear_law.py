@@ -30,7 +30,7 @@ def soil_case(**changes):
 
 
 def wong_closed_form(b, L, c, phi_deg, Wt, K, i):
-    """Wong's uniform-pressure thrust of one track: (b L c + W_t tan phi)[1 - K/(iL)(1 - e^(-iL/K))]."""
+    """Wong's uniform thrust of one track: (b L c + W_t tan phi)[1 - K/(iL)(1 - e^(-iL/K))]."""
     lam = i * L / K
     return (b * L * c + Wt * math.tan(math.radians(phi_deg))) * (
         1.0 - (-math.expm1(-lam)) / lam)
