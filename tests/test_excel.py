@@ -694,7 +694,8 @@ def recalculated(default_book, tmp_path_factory):
     xh.require_soffice()
     folder = tmp_path_factory.mktemp("lo-in")
     books = {"default": default_book[1], "variant": excel.build_workbook(variant_case(),
-                                                                         node_slip=0.5)}
+                                                                         node_slip=0.5),
+             "soil_wong": excel.build_workbook(soil_wong_case(), node_slip=0.2)}
     paths = {}
     for name, book in books.items():
         paths[name] = folder / f"{name}.xlsx"
@@ -713,11 +714,31 @@ def recalculated(default_book, tmp_path_factory):
         ws.cell(row=first + n, column=1, value=i)
     paths["edited"] = folder / "edited.xlsx"
     wb.save(paths["edited"])
+    # the soil's own shear and Wong's internal resistance, with c, phi and the speed
+    # edited: the named cells shear_cohesion, shear_angle, internal_resistance_wong follow
+    small = excel.build_workbook(soil_wong_case(), models=["uniform", "rigid"])
+    small.workbook.save(folder / "soil_to_edit.xlsx")
+    wb = xh.load_formulas(folder / "soil_to_edit.xlsx")
+    for key, v in SOIL_EDIT.items():
+        ((sheet, ref),) = wb.defined_names[excel.INPUT_NAMES[key]].destinations
+        wb[sheet][ref.replace("$", "")] = v
+    paths["soil_edited"] = folder / "soil_edited.xlsx"
+    wb.save(paths["soil_edited"])
     paths["lookup"] = folder / "lookup.xlsx"
     _lookup_book().save(paths["lookup"])
     out = xh.recalculate(list(paths.values()), tmp_path_factory.mktemp("lo-out"))
     values = {name: xh.load_values(o) for name, o in zip(paths, out, strict=True)}
     return books, values, dict(zip(paths, out, strict=True))
+
+
+def soil_wong_case():
+    """The default case with [track] shear = "soil" and Wong's internal resistance."""
+    return trackcalc.default_case().replace(track__shear="soil", vehicle__speed="12 km/h",
+                                            track__internal_resistance="wong")
+
+
+#: Edits of the soil-shear workbook: c, phi and the speed, and c_a (which must not matter).
+SOIL_EDIT = {"soil.c": 4000.0, "soil.phi": 26.0, "vehicle.speed": 5.0, "soil.c_a": 100.0}
 
 
 #: The default run's slips, written as decimals in the lookups' formula text.
@@ -785,7 +806,7 @@ def test_no_cell_holds_an_error_value(recalculated):
                                                                          c.coordinate, c.value)
 
 
-@pytest.mark.parametrize("name", ["default", "variant"])
+@pytest.mark.parametrize("name", ["default", "variant", "soil_wong"])
 def test_every_formula_cell_matches_trackcalc(recalculated, name):
     """Closed form to 1e-9 relative; node sheets to their stated tolerance."""
     books, values, _ = recalculated
@@ -860,3 +881,32 @@ def test_an_edited_input_changes_the_results_as_trackcalc_predicts(recalculated,
                 assert got[k] == pytest.approx(v, rel=1e-14), (table, k)
             else:
                 assert got[k] == v, (table, k)
+
+
+def test_soil_shear_and_wong_workbook_recalculates_as_trackcalc(recalculated):
+    """shear = "soil", internal_resistance = "wong": the Uniform sheet is the sweep to 1e-12,
+    the named cells hold c, phi and Wong's R_in per track, and editing c, phi and the speed
+    in the workbook moves the results as trackcalc predicts (c_a no longer matters)."""
+    books, values, files = recalculated
+    case = soil_wong_case()
+    wb = values["soil_wong"]
+    _compare_uniform(wb["Uniform"], trackcalc.sweep(case, "uniform"), case, rtol=1e-12)
+    named = {n: books["soil_wong"].workbook.defined_names[n].destinations for n in
+             ("shear_cohesion", "shear_angle", "internal_resistance_wong")}
+    got = {n: wb[sheet][ref.replace("$", "")].value for n, ((sheet, ref),) in named.items()}
+    R_in = (24e3 / 9.80665 / 1000) * (222 + 3 * 12) / 2  # per track [N], written out here
+    assert got["shear_cohesion"] == case.soil.c and got["shear_angle"] == case.soil.phi
+    assert got["internal_resistance_wong"] == pytest.approx(R_in, rel=1e-12)
+    edited = case.replace(**{k.replace(".", "__"): v for k, v in SOIL_EDIT.items()})
+    edited = dataclasses.replace(edited, run=trackcalc.case.make_run(["uniform", "rigid"], 0.0,
+                                                                     0.6, 25))
+    df = trackcalc.sweep(edited, "uniform")
+    ws = values["soil_edited"]["Uniform"]
+    _compare_uniform(ws, df, edited, rtol=1e-12)
+    without_c_a = edited.replace(soil__c_a=case.soil.c_a)  # c_a is not in the soil's law
+    assert trackcalc.sweep(without_c_a, "uniform").equals(df)
+    before = trackcalc.sweep(case, "uniform")
+    assert np.all(np.abs(df.drawbar_pull_N.to_numpy() - before.drawbar_pull_N.to_numpy()) > 5)
+    back = excel.read_case_from_workbook(files["soil_edited"])
+    assert (back.track.shear, back.track.internal_resistance) == ("soil", "wong")
+    assert back.vehicle.speed == pytest.approx(5.0, rel=1e-14)

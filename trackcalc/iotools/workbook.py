@@ -50,7 +50,7 @@ from ..core.parameters import MODEL_NAMES, PARAMETERS, SINKAGE_MODES
 from ..core.styles import MODEL_DASHES, QUANTITY_STYLES, model_hex
 from ..core.version import __version__
 from ..equations.contact import shear_displacement
-from ..equations.drive import friction_drive_limit, internal_resistance
+from ..equations.drive import friction_drive_limit
 from ..equations.geometry import tilt_angle
 from ..equations.performance import tractive_efficiency
 from ..equations.pressure import linear_contact, trapezoid_pressure, uniform_pressure
@@ -60,10 +60,10 @@ from ..equations.soil import (
     bekker_modulus,
     bekker_pressure,
     bekker_sinkage,
-    rubber_friction_limit,
     shear_stress_development,
 )
 from ..models.case import Case, make_run
+from ..models.results import internal_terms, track_internal_resistance
 from ..models.sweep import sweep
 from .atomic import write_atomic
 
@@ -502,6 +502,7 @@ def _write_inputs(w: _Writer, ws, case: Case, node_slip):
               f'=0,"{_STATUS_OK}","{_STATUS_STALE}")', _status_check())
     _status_style(ws, status)
     w.name("tc_status", ws, 4, 2)
+    _write_acting_inputs(w, ws, case, hrow)
     key_width = 1.2 * max(len(row[0]) for row in rows) + 2  # Consolas is wider than a digit
     for col, width in zip("ABCDEFGH", (key_width, 8, 50, 26, 11, 20, 36, 26), strict=True):
         ws.column_dimensions[col].width = width
@@ -510,12 +511,75 @@ def _write_inputs(w: _Writer, ws, case: Case, node_slip):
     _page_setup(ws, f"A1:H{last}", title_rows=f"{hrow}:{hrow}")
 
 
+#: Formula of Wong's internal resistance per track (docs/model.md, D32): the
+#: vehicle's mass in tonnes times (222 + 3 V[km/h]) N, over the tracks; 0 with the
+#: chapter's fraction, which the sheets apply to F_t themselves.
+_WONG_FORMULA = ('IF(in_internal_resistance="wong",(((in_weight/9.80665)/1000)*'
+                 '(222+(3*(in_speed*3.6))))/in_tracks,0)')
+
+#: The internal resistance per track R_i of a tractive effort cell ``{F}``.
+_INTERNAL_FORMULA = ('IF(in_internal_resistance="wong",internal_resistance_wong,'
+                     'in_internal_loss*{F})')
+
+
+def _write_acting_inputs(w: _Writer, ws, case: Case, hrow: int):
+    """The values the case's choices select, as named formula cells beside the inputs.
+
+    ``shear_cohesion`` and ``shear_angle`` are the Coulomb line that acts on
+    the track (``[track] shear``: c_a, delta or c, phi; models.case.track_shear),
+    ``internal_resistance_wong`` Wong's internal resistance per track (0 unless
+    ``[track] internal_resistance = "wong"``).  Every sheet's formulas use
+    them, so that editing c (or the choice) recalculates the results that
+    depend on it.  The headers avoid "key" and "value", which name the
+    reader's columns.
+    """
+    from openpyxl.styles import Alignment
+
+    law = case.shear_law
+    _, wong = internal_terms(case)
+    col = _USED_COL + 2
+    for j, h in enumerate(("derived from the inputs", "in use", "unit", "how"), start=col):
+        w.header(ws, hrow, j, h)
+    rows = [
+        ("shear_cohesion", "cohesion of the shear law in use", 'IF(in_shear="soil",in_c,in_c_a)',
+         Check(law.cohesion), "Pa", '[track] shear: "rubber" c_a (eq. 4.1), "soil" c (eq. 2.11)'),
+        ("shear_angle", "friction angle of the shear law in use",
+         'IF(in_shear="soil",in_phi,in_delta)', Check(law.angle), "deg",
+         '[track] shear: "rubber" delta (eq. 4.1), "soil" phi (eq. 2.11)'),
+        ("internal_resistance_wong", "Wong's internal resistance per track", _WONG_FORMULA,
+         Check(wong, atol=1e-12), "N",
+         '[track] internal_resistance = "wong": W[t] (222 + 3 V[km/h]) / n_t; else 0'),
+    ]
+    for k, (name, label, text, chk, unit, how) in enumerate(rows, start=hrow + 1):
+        ws.cell(row=k, column=col, value=label).alignment = Alignment(wrap_text=True,
+                                                                       vertical="top")
+        w.formula(ws, k, col + 1, text, chk, fmt=_number_format(unit))
+        w.name(name, ws, k, col + 1)
+        ws.cell(row=k, column=col + 2, value=unit)
+        ws.cell(row=k, column=col + 3, value=how).alignment = Alignment(wrap_text=True,
+                                                                         vertical="top")
+    for j, width in zip(range(col, col + 4), (30, 14, 7, 44), strict=True):
+        ws.column_dimensions[_col(j)].width = width
+
+
 # ---------------------------------------------------------------------------
 # Uniform: the closed form as live formulas
 # ---------------------------------------------------------------------------
 
 _SHEAR_FACTOR = ("IF({x}<0.05,{x}*(1/2-{x}*(1/6-{x}*(1/24-{x}*(1/120-{x}*(1/720-{x}*"
                  "(1/5040-{x}/40320)))))),1-((1-EXP(-{x}))/{x}))")
+
+
+def _flim_note(case: Case) -> str:
+    if case.shear_law.law == "soil":
+        return "eq. 2.11 over the contact: b L c + W_t tan(phi) ([track] shear = soil)"
+    return "eq. 4.1 over the contact: b L c_a + W_t tan(delta)"
+
+
+def _ri_header(case: Case) -> str:
+    if case.track.internal_resistance == "wong":
+        return "internal resistance per track R_i = Wong's R_in / n_t [N]"
+    return "internal resistance per track R_i = f_i F_t [N]"
 
 
 def _write_uniform(w: _Writer, ws, case: Case, df):
@@ -531,7 +595,7 @@ def _write_uniform(w: _Writer, ws, case: Case, df):
     z = float(bekker_sinkage(p, s.k_c, s.k_phi, s.n, tr.width))
     Re = float(track_compaction_resistance(Wt, tr.width, tr.contact_length, s.k_c, s.k_phi, s.n))
     # eq. 4.1 over the contact area b L under the uniform pressure
-    Flim = tr.width * tr.contact_length * float(rubber_friction_limit(p, s.c_a, s.delta))
+    Flim = tr.width * tr.contact_length * float(case.shear_law.strength(p))
     Fmax = float(friction_drive_limit(tr.pretension, tr.drive_friction, tr.wrap_angle))
     derived = [
         ("load on one track", "W_t", "uf_Wt", "in_weight/in_tracks", Wt, "N",
@@ -546,8 +610,8 @@ def _write_uniform(w: _Writer, ws, case: Case, df):
          "(in_width*uf_k*(uf_z^(in_n+1)))/(in_n+1)", Re, "N",
          "eq. 4.30: R_e = b k z^(n+1)/(n+1)"),
         ("friction limit of the thrust", "F_lim", "uf_Flim",
-         "(in_width*in_contact_length*in_c_a)+(uf_Wt*TAN(RADIANS(in_delta)))", Flim, "N",
-         "eq. 4.1 over the contact: b L c_a + W_t tan(delta)"),
+         "(in_width*in_contact_length*shear_cohesion)+(uf_Wt*TAN(RADIANS(shear_angle)))",
+         Flim, "N", _flim_note(case)),
         ("friction-drive limit per track", "F_max", "uf_Fmax",
          "in_pretension*(EXP(in_drive_friction*RADIANS(in_wrap_angle))-1)", Fmax, "N",
          "eq. 4.32 corrected (D3): T_0 (exp(mu theta_w) - 1)"),
@@ -577,8 +641,7 @@ def _write_uniform(w: _Writer, ws, case: Case, df):
         ("tractive effort per track F_t = MIN(F_s, F_max) [N]", "MIN({D},uf_Fmax)",
          "#,##0.000"),
         ("compaction resistance per track R_e [N]", "uf_Re", "#,##0.000"),
-        ("internal resistance per track R_i = f_i F_t [N]", "in_internal_loss*{E}",
-         "#,##0.000"),
+        (_ri_header(case), _INTERNAL_FORMULA.format(F="{E}"), "#,##0.000"),
         ("drawbar pull per track F = F_t - R_e - R_i [N]", "{E}-{F}-{G}", "#,##0.000"),
         ("tractive effort F_t [N]", "in_tracks*{E}", "#,##0.000"),
         ("external resistance R_e [N]", "in_tracks*{F}", "#,##0.000"),
@@ -704,7 +767,7 @@ def _node_forces(case: Case, nodes: _Nodes, slip):
 
     s, b = case.soil, case.track.width
     j = shear_displacement(nodes.l, nodes.xc, slip)
-    tau = shear_stress_development(rubber_friction_limit(nodes.p, s.c_a, s.delta), j, s.K)
+    tau = shear_stress_development(case.shear_law.strength(nodes.p), j, s.K)
     c, sn = np.cos(nodes.theta), np.sin(nodes.theta)
     return {"j": j, "tau": tau, "fs": b * tau * c, "fv": b * (nodes.p * c + tau * sn),
             "fr": b * nodes.p * sn}
@@ -896,7 +959,7 @@ def _write_node_table(w: _Writer, ws, row, case, nodes: _Nodes, comp, pre, slip_
                       fmt="#,##0.000")
         w.formula(ws, r, 9, f"=MAX(0,(D{r}-E{r})+({slip_name}*E{r}))", chk("j", comp["j"][k]),
                   fmt="0.000000")
-        w.formula(ws, r, 10, f"=(in_c_a+(H{r}*{pre}_tand))*(1-EXP(-(I{r}/in_K)))",
+        w.formula(ws, r, 10, f"=(shear_cohesion+(H{r}*{pre}_tand))*(1-EXP(-(I{r}/in_K)))",
                   chk("tau", comp["tau"][k]), fmt="#,##0.000")
         head = k == 0 or chunk[k - 1] != chunk[k]
         tail = k == n - 1 or chunk[k + 1] != chunk[k]
@@ -1061,7 +1124,7 @@ def _performance_items(case, q: _SheetSums, model, pre, row, Re_sh):
     tol, Ft_tc, Ri_tc, Fh_tc, Re_tc = q.tol, q.Ft_tc, q.Ri_tc, q.Fh_tc, q.Re_tc
     Fmax = float(friction_drive_limit(tr.pretension, tr.drive_friction, tr.wrap_angle))
     Ft_sh = min(q.Fs_sh, Fmax)
-    Ri_sh = float(internal_resistance(Ft_sh, tr.internal_loss))
+    Ri_sh = float(track_internal_resistance(case, Ft_sh))
     Fh_sh = Ft_sh - Re_sh - Ri_sh  # as the cell computes it, (F_t - R_e) - R_i
     eta_sh = float(tractive_efficiency(Fh_sh, Ft_sh, float(row["slip"])))
     eta_tol = 3.0 * tol / max(abs(Ft_tc), 1e-300) + 1e-12
@@ -1071,9 +1134,10 @@ def _performance_items(case, q: _SheetSums, model, pre, row, Re_sh):
              check=Check(Ft_tc, rtol=0, atol=tol, exact=Ft_sh, scale=Wt),
              note="D8: MIN(F_s, F_max), eq. 4.32"),
         dict(label="internal resistance per track", symbol="R_i", unit="N", name=f"{pre}_Ri",
-             formula=f"=in_internal_loss*{pre}_Ft", tc=Ri_tc,
+             formula="=" + _INTERNAL_FORMULA.format(F=f"{pre}_Ft"), tc=Ri_tc,
              check=Check(Ri_tc, rtol=0, atol=tol, exact=Ri_sh, scale=Wt),
-             note="section 4.6: f_i F_t"),
+             note=("D32: Wong's R_in / n_t (internal_resistance_wong)"
+                   if tr.internal_resistance == "wong" else "section 4.6: f_i F_t")),
         dict(label="drawbar pull per track", symbol="F", unit="N", name=f"{pre}_Fh",
              formula=f"={pre}_Ft-{pre}_Re-{pre}_Ri", tc=Fh_tc, bold=True,
              check=Check(Fh_tc, rtol=0, atol=2 * tol, exact=Fh_sh, scale=Wt),
@@ -1180,6 +1244,7 @@ def _common_items(case, pre, slip, F_fix):
     """Solver values and derived inputs that every node sheet shows."""
     s, tr = case.soil, case.track
     Wt = case.track_load
+    soil_shear = case.shear_law.law == "soil"
     k = float(bekker_modulus(s.k_c, s.k_phi, tr.width))
     Fmax = float(friction_drive_limit(tr.pretension, tr.drive_friction, tr.wrap_angle))
     solver = [
@@ -1196,9 +1261,11 @@ def _common_items(case, pre, slip, F_fix):
         dict(label="Bekker modulus", symbol="k", unit="N/m^(n+2)", name=f"{pre}_k",
              formula="=(in_k_c/in_width)+in_k_phi", check=Check(k), fmt="#,##0.000",
              note="eq. 2.1: k_c/b + k_phi"),
-        dict(label="tan(delta)", symbol="tan δ", unit="-", name=f"{pre}_tand",
-             formula="=TAN(RADIANS(in_delta))", check=Check(math.tan(math.radians(s.delta))),
-             note="eq. 4.1"),
+        dict(label="tan(phi)" if soil_shear else "tan(delta)",
+             symbol="tan φ" if soil_shear else "tan δ", unit="-", name=f"{pre}_tand",
+             formula="=TAN(RADIANS(shear_angle))",
+             check=Check(math.tan(math.radians(case.shear_law.angle))),
+             note="eq. 2.11 ([track] shear = soil)" if soil_shear else "eq. 4.1"),
         dict(label="friction-drive limit per track", symbol="F_max", unit="N",
              name=f"{pre}_Fmax",
              formula="=in_pretension*(EXP(in_drive_friction*RADIANS(in_wrap_angle))-1)",
