@@ -831,3 +831,47 @@ def test_soil_explorer_blits_small_steps():
         assert ex.values["K"] == 0.0255
     finally:
         ex.close()
+
+
+# --------------------------------------------------------------------------- shear law, speed
+
+
+def test_soil_shear_sliders_act_on_c_and_phi():
+    """[track] shear = "soil": the shear sliders are c and phi, labelled from the registry."""
+    from trackcalc.core.parameters import parameter
+
+    case = trackcalc.default_case().replace(track__shear="soil")
+    ex = ModelExplorer(case)
+    try:
+        assert "c_a" not in ex.sliders and "delta" not in ex.sliders
+        assert {"c", "phi"} <= set(ex.sliders) and "speed" not in ex.sliders
+        for key in ("c", "phi"):
+            p = parameter("soil", key)
+            assert ex.sliders[key].description == f"{p.label} [{p.display_unit}]"
+        assert ex.sliders["c"].value == pytest.approx(2.59, rel=1e-15)
+        before = ex.case
+        ex.sliders["c"].value = 4.0
+        assert ex.case.soil.c == pytest.approx(4000.0, rel=1e-15)
+        assert ex.case.soil.c_a == before.soil.c_a and ex.case.track.shear == "soil"
+        expected = trackcalc.sweep(ex.case, MODELS, ex.slip)
+        pd.testing.assert_frame_equal(ex.results, expected)
+        assert not np.allclose(expected["tractive_effort_N"],
+                               trackcalc.sweep(before, MODELS, ex.slip)["tractive_effort_N"])
+        _assert_lines_show(ex, expected)
+    finally:
+        ex.close()
+
+
+def test_wong_internal_resistance_brings_a_speed_slider():
+    case = trackcalc.default_case().replace(track__internal_resistance="wong",
+                                            vehicle__speed="12 km/h")
+    ex = ModelExplorer(case)
+    try:
+        assert ex.sliders["speed"].value == pytest.approx(12.0, rel=1e-14)
+        assert ex.sliders["speed"].description == "travel speed V [km/h]"
+        ex.sliders["speed"].value = 30.0
+        assert ex.case.vehicle.speed == pytest.approx(30.0 / 3.6, rel=1e-15)
+        R_in = (24e3 / 9.80665 / 1000) * (222 + 3 * 30.0)  # the vehicle's [N]
+        np.testing.assert_allclose(ex.results["internal_resistance_N"], R_in, rtol=1e-13)
+    finally:
+        ex.close()

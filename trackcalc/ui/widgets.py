@@ -63,7 +63,8 @@ from .plotting import (
     update_track_shape,
 )
 
-__all__ = ["SliderSpec", "ChoiceSpec", "SLIDERS", "EXTRA_SLIDERS", "CHOICES", "EXTRA_CONTROLS",
+__all__ = ["SliderSpec", "ChoiceSpec", "SLIDERS", "SOIL_SHEAR_SLIDERS", "SPEED_SLIDER",
+           "case_sliders", "EXTRA_SLIDERS", "CHOICES", "EXTRA_CONTROLS",
            "PANELS", "ModelExplorer", "ValueSlider", "use_interactive_backend",
            "live_canvas_available"]
 
@@ -764,6 +765,46 @@ SLIDERS = (
     _slider("track", "pretension", 0.1, ".1f", lambda v: 0.0, lambda v: max(3.0 * v, 10.0)),
 )
 
+#: The shear sliders of a case with ``[track] shear = "soil"``: c and phi take the
+#: places (and ranges) of c_a and delta, labelled from the registry.
+SOIL_SHEAR_SLIDERS = (
+    _slider("soil", "c", 0.01, ".2f", lambda v: 0.0, lambda v: max(3.0 * v, 10.0)),
+    _slider("soil", "phi", 0.1, ".1f",
+            lambda v: 0.0, lambda v: max(v, min(89.0, max(45.0, 1.5 * v)))),
+)
+
+#: The speed slider of a case with ``[track] internal_resistance = "wong"``, after the
+#: vehicle's sliders.
+SPEED_SLIDER = _slider("vehicle", "speed", 0.1, ".1f", lambda v: 0.0,
+                       lambda v: max(3.0 * v, 30.0))
+
+
+def case_sliders(case) -> list:
+    """The explorer's base sliders for a case: :data:`SLIDERS`, on the shear pair in use.
+
+    With ``[track] shear = "soil"`` the shear sliders act on ``c`` and ``phi``
+    (:data:`SOIL_SHEAR_SLIDERS`) instead of ``c_a`` and ``delta``; with
+    ``[track] internal_resistance = "wong"`` a speed slider (:data:`SPEED_SLIDER`)
+    follows the vehicle's.
+
+    Examples
+    --------
+    >>> import trackcalc
+    >>> [s.name for s in case_sliders(trackcalc.default_case())][:2]
+    ['c_a', 'delta']
+    >>> soil = trackcalc.default_case().replace(track__shear="soil")
+    >>> [s.description for s in case_sliders(soil)][:2]
+    ['cohesion c [kPa]', 'internal friction angle φ [deg]']
+    """
+    out = list(SLIDERS)
+    if case.track.shear == "soil":
+        out[0:2] = SOIL_SHEAR_SLIDERS
+    if case.track.internal_resistance == "wong":
+        last = max(k for k, spec in enumerate(out) if spec.table == "vehicle")
+        out.insert(last + 1, SPEED_SLIDER)
+    return out
+
+
 #: Optional sliders of the rigid and flexible tracks (``extra=``).  The tilt
 #: slider comes with a checkbox: ticked, the tilt follows from the weight
 #: transfer (``[track] tilt = "auto"``).
@@ -853,7 +894,10 @@ class ModelExplorer(_Explorer):
         the parameter sliders with their number boxes, keyed by
         :data:`SLIDERS` names (``"c_a"``, ``"delta"``, ``"K"``, ``"k_c"``,
         ``"k_phi"``, ``"n"``, ``"weight"``, ``"drawbar_height"``,
-        ``"pretension"``) and the extra slider names, in display units
+        ``"pretension"``; ``"c"``, ``"phi"`` in place of ``"c_a"``,
+        ``"delta"`` for a case with ``[track] shear = "soil"``, and
+        ``"speed"`` with ``internal_resistance = "wong"``: :func:`case_sliders`)
+        and the extra slider names, in display units
     sliders : dict of str to ipywidgets.FloatSlider
         the same controls' sliders
     tilt_auto : ipywidgets.Checkbox or None
@@ -963,7 +1007,8 @@ class ModelExplorer(_Explorer):
         self.case = case
         self.results = sweep(case, self.models, self.slip)
 
-        self._specs = list(SLIDERS) + [s for s in EXTRA_SLIDERS if s.name in self.extra]
+        self._base_specs = case_sliders(case)
+        self._specs = self._base_specs + [s for s in EXTRA_SLIDERS if s.name in self.extra]
         self._choice_specs = [c for c in CHOICES if c.name in self.extra]
         widths = {id(s): _label_width([t.description for t in group])
                   for group in self._columns() for s in group}
@@ -1454,7 +1499,8 @@ class ModelExplorer(_Explorer):
     def _columns(self):
         """The sliders of the two columns of controls: soil (and track), the rest."""
         wheeled = [s for s in self._specs if s in EXTRA_SLIDERS]
-        left = [s for s in SLIDERS if s.table == "soil" or (wheeled and s.table == "track")]
+        left = [s for s in self._base_specs
+                if s.table == "soil" or (wheeled and s.table == "track")]
         right = [s for s in self._specs if s not in left]
         return left, right
 
