@@ -734,7 +734,7 @@ def recalculated(default_book, tmp_path_factory):
 def soil_wong_case():
     """The default case with [track] shear = "soil" and Wong's internal resistance."""
     return trackcalc.default_case().replace(track__shear="soil", vehicle__speed="12 km/h",
-                                            track__internal_resistance="wong")
+                                            track__internal_resistance_rule="wong")
 
 
 #: Edits of the soil-shear workbook: c, phi and the speed, and c_a (which must not matter).
@@ -884,7 +884,7 @@ def test_an_edited_input_changes_the_results_as_trackcalc_predicts(recalculated,
 
 
 def test_soil_shear_and_wong_workbook_recalculates_as_trackcalc(recalculated):
-    """shear = "soil", internal_resistance = "wong": the Uniform sheet is the sweep to 1e-12,
+    """shear = "soil", internal_resistance_rule = "wong": the Uniform sheet is the sweep to 1e-12,
     the named cells hold c, phi and Wong's R_in per track, and editing c, phi and the speed
     in the workbook moves the results as trackcalc predicts (c_a no longer matters)."""
     books, values, files = recalculated
@@ -908,5 +908,5 @@ def test_soil_shear_and_wong_workbook_recalculates_as_trackcalc(recalculated):
     before = trackcalc.sweep(case, "uniform")
     assert np.all(np.abs(df.drawbar_pull_N.to_numpy() - before.drawbar_pull_N.to_numpy()) > 5)
     back = excel.read_case_from_workbook(files["soil_edited"])
-    assert (back.track.shear, back.track.internal_resistance) == ("soil", "wong")
+    assert (back.track.shear, back.track.internal_resistance_rule) == ("soil", "wong")
     assert back.vehicle.speed == pytest.approx(5.0, rel=1e-14)

@@ -2,7 +2,7 @@
 
 ``shear = "soil"`` puts the soil's own Mohr–Coulomb line c + p tan(phi) in
 place of the rubber friction c_a + p tan(delta) (docs/model.md, D31);
-``internal_resistance = "wong"`` replaces the chapter's fraction by Wong's
+``internal_resistance_rule = "wong"`` replaces the chapter's fraction by Wong's
 ``R_in [N] = W [t] (222 + 3 V [km/h])`` for the vehicle (D32).  The
 references are written out here from those formulas, not taken from trackcalc.
 """
@@ -145,7 +145,7 @@ BEFORE = [
 def test_rubber_and_fraction_results_are_unchanged(explicit):
     case = default_case()
     if explicit:
-        case = case.replace(track__shear="rubber", track__internal_resistance="fraction")
+        case = case.replace(track__shear="rubber", track__internal_resistance_rule="fraction")
     df = sweep(case, MODEL_NAMES)
     for model, slip, Ft, Fh, eta in BEFORE:
         row = df[(df["model"] == model) & (df["slip"] == slip)].iloc[0]
@@ -169,7 +169,7 @@ def test_wong_running_gear_resistance_is_the_formula():
 
 @pytest.mark.parametrize("model", MODEL_NAMES)
 def test_wong_internal_resistance_in_every_model(model):
-    case = default_case().replace(track__internal_resistance="wong", vehicle__speed="12 km/h")
+    case = default_case().replace(track__internal_resistance_rule="wong", vehicle__speed="12 km/h")
     assert case.vehicle.speed == pytest.approx(12 / 3.6, rel=1e-15)
     df = sweep(case, [model], [0.0, 0.1, 0.3])
     R_in = (24e3 / 9.80665 / 1000) * (222 + 3 * 12)  # vehicle, both tracks [N]
@@ -185,20 +185,20 @@ def test_wong_internal_resistance_in_every_model(model):
 
 def test_wong_needs_a_speed(case_file):
     path = case_file(replacements=[('sinkage = "equilibrium"',
-                                    'sinkage = "equilibrium"\ninternal_resistance = "wong"')])
-    with pytest.raises(CaseFileError, match=r"internal_resistance = 'wong' needs \[vehicle\] "
+                                    'sinkage = "equilibrium"\ninternal_resistance_rule = "wong"')])
+    with pytest.raises(CaseFileError, match=r"internal_resistance_rule = 'wong' needs \[vehicle\] "
                                             r"speed .*valid range \[0, inf\) m/s"):
         parse_case(tomllib.loads(path.read_text("utf-8")), origin="case.toml")
     with pytest.raises(InputError, match=r"needs \[vehicle\] speed"):
-        default_case().replace(track__internal_resistance="wong")
+        default_case().replace(track__internal_resistance_rule="wong")
     with pytest.raises(InputError, match=r"\[vehicle\] speed = -3 is outside the valid range"):
         default_case().replace(vehicle__speed=-3)
 
 
 def test_speed_in_km_h_from_a_case_file(case_file):
     path = case_file(replacements=[
-        ('sinkage = "equilibrium"', 'sinkage = "equilibrium"\ninternal_resistance = "wong"'),
+        ('sinkage = "equilibrium"', 'sinkage = "equilibrium"\ninternal_resistance_rule = "wong"'),
         ("[vehicle]", '[vehicle]\nspeed = "7.2 km/h"')])
     case = parse_case(tomllib.loads(path.read_text("utf-8")), origin="case.toml")
     assert case.vehicle.speed == pytest.approx(2.0, rel=1e-15)
-    assert "V = 7.2 km/h" in case.summary() and "internal_resistance = wong" in case.summary()
+    assert "V = 7.2 km/h" in case.summary() and "internal_resistance_rule = wong" in case.summary()

@@ -863,7 +863,7 @@ def test_soil_shear_sliders_act_on_c_and_phi():
 
 
 def test_wong_internal_resistance_brings_a_speed_slider():
-    case = trackcalc.default_case().replace(track__internal_resistance="wong",
+    case = trackcalc.default_case().replace(track__internal_resistance_rule="wong",
                                             vehicle__speed="12 km/h")
     ex = ModelExplorer(case)
     try:

@@ -376,7 +376,7 @@ PARAMETERS: tuple[Parameter, ...] = (
        0.0, 0, None, label="drawbar height h", source=_TRANSFER, typical=(0.02, 2.5), **_M),
     # m/s inside; a case file may write "12 km/h"
     _P("vehicle", "speed", "V", "speed",
-       'travel speed; needed by [track] internal_resistance = "wong"', _OPT, 0, None,
+       'travel speed; needed by [track] internal_resistance_rule = "wong"', _OPT, 0, None,
        label="travel speed V", display_unit="km/h", scale=1.0 / 3.6,
        source="Wong's internal resistance of tracks (as MODEL-NOTES reports it)",
        typical=(0.01, 30.0)),
@@ -402,7 +402,7 @@ PARAMETERS: tuple[Parameter, ...] = (
     _P("track", "internal_loss", "f_i", "dimensionless",
        "internal losses, fraction of tractive effort (section 4.6)", 0.03, 0, 1, hi_open=True,
        label="internal loss f_i", source="chapter section 4.6", **_ONE),
-    _P("track", "internal_resistance", "", "choice",
+    _P("track", "internal_resistance_rule", "", "choice",
        'internal resistance of the running gear: "fraction" (f_i F_t, section 4.6) or "wong" '
        "(W [t] (222 + 3 V [km/h]) N for the vehicle; needs [vehicle] speed)", "fraction",
        choices=INTERNAL_RESISTANCE_RULES, label="internal resistance rule",

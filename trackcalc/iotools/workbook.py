@@ -514,11 +514,11 @@ def _write_inputs(w: _Writer, ws, case: Case, node_slip):
 #: Formula of Wong's internal resistance per track (docs/model.md, D32): the
 #: vehicle's mass in tonnes times (222 + 3 V[km/h]) N, over the tracks; 0 with the
 #: chapter's fraction, which the sheets apply to F_t themselves.
-_WONG_FORMULA = ('IF(in_internal_resistance="wong",(((in_weight/9.80665)/1000)*'
+_WONG_FORMULA = ('IF(in_internal_resistance_rule="wong",(((in_weight/9.80665)/1000)*'
                  '(222+(3*(in_speed*3.6))))/in_tracks,0)')
 
 #: The internal resistance per track R_i of a tractive effort cell ``{F}``.
-_INTERNAL_FORMULA = ('IF(in_internal_resistance="wong",internal_resistance_wong,'
+_INTERNAL_FORMULA = ('IF(in_internal_resistance_rule="wong",internal_resistance_wong,'
                      'in_internal_loss*{F})')
 
 
@@ -528,7 +528,7 @@ def _write_acting_inputs(w: _Writer, ws, case: Case, hrow: int):
     ``shear_cohesion`` and ``shear_angle`` are the Coulomb line that acts on
     the track (``[track] shear``: c_a, delta or c, phi; models.case.track_shear),
     ``internal_resistance_wong`` Wong's internal resistance per track (0 unless
-    ``[track] internal_resistance = "wong"``).  Every sheet's formulas use
+    ``[track] internal_resistance_rule = "wong"``).  Every sheet's formulas use
     them, so that editing c (or the choice) recalculates the results that
     depend on it.  The headers avoid "key" and "value", which name the
     reader's columns.
@@ -548,7 +548,7 @@ def _write_acting_inputs(w: _Writer, ws, case: Case, hrow: int):
          '[track] shear: "rubber" delta (eq. 4.1), "soil" phi (eq. 2.11)'),
         ("internal_resistance_wong", "Wong's internal resistance per track", _WONG_FORMULA,
          Check(wong, atol=1e-12), "N",
-         '[track] internal_resistance = "wong": W[t] (222 + 3 V[km/h]) / n_t; else 0'),
+         '[track] internal_resistance_rule = "wong": W[t] (222 + 3 V[km/h]) / n_t; else 0'),
     ]
     for k, (name, label, text, chk, unit, how) in enumerate(rows, start=hrow + 1):
         ws.cell(row=k, column=col, value=label).alignment = Alignment(wrap_text=True,
@@ -577,7 +577,7 @@ def _flim_note(case: Case) -> str:
 
 
 def _ri_header(case: Case) -> str:
-    if case.track.internal_resistance == "wong":
+    if case.track.internal_resistance_rule == "wong":
         return "internal resistance per track R_i = Wong's R_in / n_t [N]"
     return "internal resistance per track R_i = f_i F_t [N]"
 
@@ -1137,7 +1137,7 @@ def _performance_items(case, q: _SheetSums, model, pre, row, Re_sh):
              formula="=" + _INTERNAL_FORMULA.format(F=f"{pre}_Ft"), tc=Ri_tc,
              check=Check(Ri_tc, rtol=0, atol=tol, exact=Ri_sh, scale=Wt),
              note=("D32: Wong's R_in / n_t (internal_resistance_wong)"
-                   if tr.internal_resistance == "wong" else "section 4.6: f_i F_t")),
+                   if tr.internal_resistance_rule == "wong" else "section 4.6: f_i F_t")),
         dict(label="drawbar pull per track", symbol="F", unit="N", name=f"{pre}_Fh",
              formula=f"={pre}_Ft-{pre}_Re-{pre}_Ri", tc=Fh_tc, bold=True,
              check=Check(Fh_tc, rtol=0, atol=2 * tol, exact=Fh_sh, scale=Wt),

@@ -51,7 +51,7 @@ class Vehicle:
     tracks: int = 2
     cg_ahead: float = 0.0
     drawbar_height: float = 0.0
-    speed: float | None = None  # [m/s]; needed by internal_resistance = "wong"
+    speed: float | None = None  # [m/s]; needed by internal_resistance_rule = "wong"
 
 
 @dataclass(frozen=True)
@@ -66,7 +66,7 @@ class Track:
     drive_friction: float
     wrap_angle: float = 180.0
     internal_loss: float = 0.03
-    internal_resistance: str = "fraction"
+    internal_resistance_rule: str = "fraction"
     shear: str = "rubber"
     sinkage: str = "equilibrium"
     tilt: float | None = None  # None: from weight transfer ("auto") [deg]
@@ -269,7 +269,7 @@ class Case:
         symbol), the number to six significant digits.  The origin (a path) is left out,
         so that the text does not depend on where a case file lies.  The shear
         law (``shear = soil``), the internal-resistance rule
-        (``internal_resistance = wong``) and the speed are shown only where the
+        (``internal_resistance_rule = wong``) and the speed are shown only where the
         case sets them: a default case reads as it did before they existed.
 
         Returns
@@ -291,14 +291,14 @@ class Case:
           sinkage = equilibrium, β = auto, exit_rule = ratio, exit_ratio = 0.333333, C = 0.333333
         run: uniform, trapezoidal, rigid, flexible at 25 slips from 0 to 0.6
         >>> other = default_case().replace(track__shear="soil", vehicle__speed="12 km/h",
-        ...                                track__internal_resistance="wong")
+        ...                                track__internal_resistance_rule="wong")
         >>> for line in other.summary().splitlines()[4:9]:
         ...     print(line)
         vehicle: W = 24 kN, n_t = 2, e = 0.1 m, h = 0.4 m, V = 12 km/h
         track: b = 0.4 m, L = 1.5 m, r = 0.3 m, l_w = 1.2 m
           T_0 = 2.5 kN, μ = 0.5, θ_w = 180 deg, f_i = 0.03
           sinkage = equilibrium, β = auto, exit_rule = ratio, exit_ratio = 0.333333, C = 0.333333
-          shear = soil, internal_resistance = wong
+          shear = soil, internal_resistance_rule = wong
         """
         groups = (
             ("soil", ("c_a", "delta", "K")),
@@ -308,7 +308,7 @@ class Case:
             ("track", ("width", "contact_length", "wheel_radius", "wheel_spacing")),
             ("track", ("pretension", "drive_friction", "wrap_angle", "internal_loss")),
             ("track", ("sinkage", "tilt", "exit_rule", "exit_ratio", "okello_C")),
-            ("track", ("shear", "internal_resistance")),
+            ("track", ("shear", "internal_resistance_rule")),
         )
 
         def item(table: str, key: str) -> str | None:
@@ -344,7 +344,7 @@ class Case:
 
 
 #: Choices :meth:`Case.summary` shows only when the case does not take the default.
-_SHOWN_WHEN_SET = frozenset({"shear", "internal_resistance"})
+_SHOWN_WHEN_SET = frozenset({"shear", "internal_resistance_rule"})
 
 
 def check_case(soil: Soil, vehicle: Vehicle, track: Track) -> None:
@@ -356,14 +356,14 @@ def check_case(soil: Soil, vehicle: Vehicle, track: Track) -> None:
         where ``k_c/b + k_phi <= 0`` (eq. 2.1 has no positive pressure),
         the wheels overlap (``l_w <= 2r``) or the centre of gravity lies
         beyond the contact (``|e| >= L/2``); for ``[track] shear = "soil"``
-        without ``[soil] c`` and ``phi``, and ``[track] internal_resistance =
+        without ``[soil] c`` and ``phi``, and ``[track] internal_resistance_rule =
         "wong"`` without ``[vehicle] speed``.
     """
     track_shear(soil, track)
-    if track.internal_resistance == "wong" and vehicle.speed is None:
+    if track.internal_resistance_rule == "wong" and vehicle.speed is None:
         p = spec("vehicle")["speed"]
         raise InputError(
-            "[track] internal_resistance = 'wong' needs [vehicle] speed (the travel speed, "
+            "[track] internal_resistance_rule = 'wong' needs [vehicle] speed (the travel speed, "
             f"valid range {p.range_text()} {p.unit}, e.g. \"12 km/h\"), which the case does "
             "not give")
     with np.errstate(over="ignore", invalid="ignore"):

@@ -82,7 +82,7 @@ def track_result(case: Case, soil_thrust, external, extra):
 def internal_terms(case: Case) -> tuple[float, float]:
     """One track's internal resistance as ``R_i = f F_t + R_0``: the pair ``(f, R_0)``.
 
-    ``[track] internal_resistance = "fraction"`` (the default): ``(f_i, 0)``,
+    ``[track] internal_resistance_rule = "fraction"`` (the default): ``(f_i, 0)``,
     the chapter's fraction of the tractive effort (section 4.6);
     ``"wong"``: ``(0, R_in / n_t)``, Wong's running-gear resistance of the
     vehicle at ``[vehicle] speed``, shared by its tracks
@@ -93,22 +93,23 @@ def internal_terms(case: Case) -> tuple[float, float]:
     >>> from trackcalc import default_case
     >>> internal_terms(default_case())
     (0.03, 0.0)
-    >>> case = default_case().replace(track__internal_resistance="wong", vehicle__speed="12 km/h")
+    >>> case = default_case().replace(track__internal_resistance_rule="wong",
+    ...                               vehicle__speed="12 km/h")
     >>> f, R0 = internal_terms(case)
     >>> f, round(R0, 3)
     (0.0, 315.704)
     """
     tr, v = case.track, case.vehicle
-    if tr.internal_resistance == "wong":
+    if tr.internal_resistance_rule == "wong":
         if v.speed is None:
-            raise InputError("[track] internal_resistance = 'wong' needs [vehicle] speed")
+            raise InputError("[track] internal_resistance_rule = 'wong' needs [vehicle] speed")
         return 0.0, float(wong_running_gear_resistance(v.weight, v.speed)) / v.tracks
     return tr.internal_loss, 0.0
 
 
 def track_internal_resistance(case: Case, thrust):
     """Internal resistance of one track at each tractive effort [N] (:func:`internal_terms`)."""
-    if case.track.internal_resistance == "wong":
+    if case.track.internal_resistance_rule == "wong":
         _, fixed = internal_terms(case)
         return np.full(np.shape(thrust), fixed)
     return internal_resistance(thrust, case.track.internal_loss)

@@ -773,7 +773,7 @@ SOIL_SHEAR_SLIDERS = (
             lambda v: 0.0, lambda v: max(v, min(89.0, max(45.0, 1.5 * v)))),
 )
 
-#: The speed slider of a case with ``[track] internal_resistance = "wong"``, after the
+#: The speed slider of a case with ``[track] internal_resistance_rule = "wong"``, after the
 #: vehicle's sliders.
 SPEED_SLIDER = _slider("vehicle", "speed", 0.1, ".1f", lambda v: 0.0,
                        lambda v: max(3.0 * v, 30.0))
@@ -784,7 +784,7 @@ def case_sliders(case) -> list:
 
     With ``[track] shear = "soil"`` the shear sliders act on ``c`` and ``phi``
     (:data:`SOIL_SHEAR_SLIDERS`) instead of ``c_a`` and ``delta``; with
-    ``[track] internal_resistance = "wong"`` a speed slider (:data:`SPEED_SLIDER`)
+    ``[track] internal_resistance_rule = "wong"`` a speed slider (:data:`SPEED_SLIDER`)
     follows the vehicle's.
 
     Examples
@@ -799,7 +799,7 @@ def case_sliders(case) -> list:
     out = list(SLIDERS)
     if case.track.shear == "soil":
         out[0:2] = SOIL_SHEAR_SLIDERS
-    if case.track.internal_resistance == "wong":
+    if case.track.internal_resistance_rule == "wong":
         last = max(k for k, spec in enumerate(out) if spec.table == "vehicle")
         out.insert(last + 1, SPEED_SLIDER)
     return out
@@ -896,7 +896,7 @@ class ModelExplorer(_Explorer):
         ``"k_phi"``, ``"n"``, ``"weight"``, ``"drawbar_height"``,
         ``"pretension"``; ``"c"``, ``"phi"`` in place of ``"c_a"``,
         ``"delta"`` for a case with ``[track] shear = "soil"``, and
-        ``"speed"`` with ``internal_resistance = "wong"``: :func:`case_sliders`)
+        ``"speed"`` with ``internal_resistance_rule = "wong"``: :func:`case_sliders`)
         and the extra slider names, in display units
     sliders : dict of str to ipywidgets.FloatSlider
         the same controls' sliders
