@@ -202,3 +202,12 @@ def test_speed_in_km_h_from_a_case_file(case_file):
     case = parse_case(tomllib.loads(path.read_text("utf-8")), origin="case.toml")
     assert case.vehicle.speed == pytest.approx(2.0, rel=1e-15)
     assert "V = 7.2 km/h" in case.summary() and "internal_resistance_rule = wong" in case.summary()
+
+
+def test_the_new_keys_round_trip_through_the_case_tables():
+    """Case.to_dict (what the TOML writers start from) gives back the same case."""
+    case = default_case().replace(track__shear="soil", track__internal_resistance_rule="wong",
+                                  vehicle__speed="12 km/h")
+    back = parse_case(case.to_dict())
+    assert (back.soil, back.vehicle, back.track) == (case.soil, case.vehicle, case.track)
+    assert "speed" not in default_case().to_dict()["vehicle"]  # optional, left out when unset
