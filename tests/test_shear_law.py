@@ -211,3 +211,24 @@ def test_the_new_keys_round_trip_through_the_case_tables():
     back = parse_case(case.to_dict())
     assert (back.soil, back.vehicle, back.track) == (case.soil, case.vehicle, case.track)
     assert "speed" not in default_case().to_dict()["vehicle"]  # optional, left out when unset
+
+
+def test_the_stress_plot_lines_use_the_cases_shear_law():
+    """contact_line_data extends the node values to the ends of the contact with the
+    case's own law: with shear = "soil" the end stress is (c + p tan phi)(1 - e^(-j/K))
+    at the end's pressure and displacement, not the rubber's."""
+    from trackcalc.ui.plotting import contact_line_data
+
+    case = default_case().replace(track__shear="soil")
+    d = contact_line_data(case, "trapezoidal", 0.2)
+    prof = contact_profile(case, "trapezoidal", 0.2)
+    s = case.soil
+    # the rear end of the loaded contact: the last node's neighbourhood, extrapolated
+    p_end, t_end = d["pressure"][-3], d["shear_stress"][-3]
+    j_end = 0.2 * float(prof["weight_m"].sum())  # flat contact: j = i x at its rear end
+    expected = (s.c + 1e3 * p_end * math.tan(math.radians(s.phi))) * (
+        1 - math.exp(-j_end / s.K)) / 1e3
+    assert t_end == pytest.approx(expected, rel=1e-9)
+    rubber = (s.c_a + 1e3 * p_end * math.tan(math.radians(s.delta))) * (
+        1 - math.exp(-j_end / s.K)) / 1e3
+    assert abs(t_end - rubber) > 1e-3

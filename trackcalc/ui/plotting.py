@@ -280,9 +280,9 @@ def _through(values, arc, at, i, j):
 
 
 def _shear_kpa(case, pressure_kpa, displacement):
-    s = case.soil
-    limit = rubber_friction_limit(1e3 * np.asarray(pressure_kpa, dtype=float), s.c_a, s.delta)
-    return shear_stress_development(limit, np.maximum(displacement, 0.0), s.K) / 1e3
+    """Shear stress [kPa] with the case's own shear law (rubber or soil, ``[track] shear``)."""
+    limit = case.shear_law.strength(1e3 * np.asarray(pressure_kpa, dtype=float))
+    return shear_stress_development(limit, np.maximum(displacement, 0.0), case.soil.K) / 1e3
 
 
 def _flat_lines(case, prof):
