@@ -18,7 +18,8 @@ from ..core.errors import InputError
 from ..core.parameters import MODEL_NAMES, spec
 from ..equations.soil import bekker_modulus, mohr_coulomb_shear_strength, rubber_friction_limit
 
-__all__ = ["Soil", "Vehicle", "Track", "Run", "Case", "ShearLaw", "track_shear", "check_case",
+__all__ = ["Soil", "Vehicle", "Track", "Run", "Case", "Uncertainty", "ShearLaw", "track_shear",
+           "check_case",
            "make_run", "MAX_SLIPS"]
 
 #: Most slips one sweep computes (10,001: a step of 1e-4 over the whole range).
@@ -165,6 +166,38 @@ class Run:
         return np.clip(clean, self.slip_start, self.slip_stop)
 
 
+@dataclass(frozen=True, eq=False)
+class Uncertainty:
+    """The uncertainty of some case values: standard deviations and correlations.
+
+    The means are the case's own values.  Sampling (a correlated normal,
+    truncated to each key's valid range) is in
+    :mod:`trackcalc.analysis.sampling`.
+
+    Attributes
+    ----------
+    names : tuple of str
+        the uncertain keys, ``table.key`` (``"soil.c_a"``) [-]
+    sd : tuple of float
+        standard deviation of each, SI (degrees for angles)
+    correlation : tuple of tuple of float
+        the correlation matrix, ``len(names)`` square, symmetric, unit
+        diagonal, positive semi-definite [-]
+    """
+
+    names: tuple = ()
+    sd: tuple = ()
+    correlation: tuple = ()
+
+    def covariance(self) -> np.ndarray:
+        """The covariance matrix, ``sd_i sd_j rho_ij`` [SI²]."""
+        sd = np.asarray(self.sd, dtype=float)
+        return np.asarray(self.correlation, dtype=float) * np.outer(sd, sd)
+
+    def __bool__(self) -> bool:
+        return bool(self.names)
+
+
 @dataclass(frozen=True)
 class Case:
     """One calculation case: soil, vehicle, track and run options, in SI.
@@ -179,6 +212,7 @@ class Case:
     track: Track
     run: Run = field(default_factory=Run)
     origin: str = "<built-in default>"
+    uncertainty: Uncertainty | None = None  # sd and correlations of some values, or None
 
     @property
     def track_load(self) -> float:
@@ -240,7 +274,7 @@ class Case:
                            slip.get("start", run.slip_start), slip.get("stop", run.slip_stop),
                            slip.get("num", run.slip_num))
         check_case(new["soil"], new["vehicle"], new["track"])
-        return Case(new["soil"], new["vehicle"], new["track"], run, self.origin)
+        return Case(new["soil"], new["vehicle"], new["track"], run, self.origin, self.uncertainty)
 
     def to_dict(self) -> dict[str, dict[str, Any]]:
         """The case as case-file tables, SI numbers (degrees for angles)."""

@@ -23,7 +23,7 @@ from .flat import flat_nodes, linear_nodes, trapezoidal_track, uniform_track
 from .results import DIAGNOSTIC_COLUMNS, check_slip
 from .wheeled import flexible_track, rigid_track, solve_wheeled
 
-__all__ = ["sweep", "contact_profile", "MODELS"]
+__all__ = ["sweep", "contact_profile", "MODELS", "solve_model", "result_columns"]
 
 
 #: Model name -> function(case, slip) -> dict of per-track arrays.
@@ -79,32 +79,49 @@ def sweep(case: Case, model="uniform", slip=None, sinkage=None) -> pd.DataFrame:
         raise InputError(f"slip has {i.size} values, more than a sweep takes: at most "
                          f"{MAX_SLIPS} (split a longer study into several sweeps)")
     frames = []
-    nt, W = case.vehicle.tracks, case.vehicle.weight
     for name in names:
         if not isinstance(name, str) or name not in MODELS:
             raise InputError(f"unknown model {name!r}; valid models: {', '.join(MODELS)}")
-        r = MODELS[name](case, i) if name in ("uniform", "trapezoidal") else MODELS[name](
-            case, i, sinkage=sinkage)
-        Ft, Re, Ri = nt * r["tractive_effort"], nt * r["external_resistance"], nt * r[
-            "internal_resistance"]
-        Fh = nt * r["drawbar_pull"]
-        cols = {
-            "model": name,
-            "slip": i,
-            "tractive_effort_N": Ft,
-            "external_resistance_N": Re,
-            "internal_resistance_N": Ri,
-            "motion_resistance_N": Re + Ri,
-            "drawbar_pull_N": Fh,
-            "traction_coefficient": traction_coefficient(Ft, W),
-            "net_traction_ratio": net_traction_ratio(Fh, W),
-            "tractive_efficiency": tractive_efficiency(Fh, Ft, i),
-        }
-        for key, column, vehicle_total in DIAGNOSTIC_COLUMNS:
-            if key in r:
-                cols[column] = nt * r[key] if vehicle_total else r[key]
-        frames.append(pd.DataFrame(cols))
+        r = solve_model(case, name, i, sinkage)
+        frames.append(pd.DataFrame({"model": name, "slip": i, **result_columns(case, r, i)}))
     return pd.concat(frames, ignore_index=True)
+
+
+def solve_model(case: Case, model: str, slip, sinkage=None) -> dict:
+    """One model's per-track results at the slips: the dict of :data:`MODELS`' functions."""
+    if model in ("uniform", "trapezoidal"):
+        return MODELS[model](case, slip)
+    return MODELS[model](case, slip, sinkage=sinkage)
+
+
+def result_columns(case: Case, r: dict, slip) -> dict:
+    """The sweep's numeric columns from one model's per-track results ``r``.
+
+    The columns of :data:`~trackcalc.models.results.RESULT_COLUMNS` after
+    ``model`` and ``slip`` (vehicle totals: forces times the number of
+    tracks; eqs. 4.33–4.35), then the model's diagnostics of
+    :data:`~trackcalc.models.results.DIAGNOSTIC_COLUMNS`.  Arrays keep the
+    shape of ``r``'s, so that a batch of parameter sets ``(N, M)`` gets
+    columns of that shape.
+    """
+    nt, W = case.vehicle.tracks, case.vehicle.weight
+    Ft, Re, Ri = nt * r["tractive_effort"], nt * r["external_resistance"], nt * r[
+        "internal_resistance"]
+    Fh = nt * r["drawbar_pull"]
+    cols = {
+        "tractive_effort_N": Ft,
+        "external_resistance_N": Re,
+        "internal_resistance_N": Ri,
+        "motion_resistance_N": Re + Ri,
+        "drawbar_pull_N": Fh,
+        "traction_coefficient": traction_coefficient(Ft, W),
+        "net_traction_ratio": net_traction_ratio(Fh, W),
+        "tractive_efficiency": tractive_efficiency(Fh, Ft, slip),
+    }
+    for key, column, vehicle_total in DIAGNOSTIC_COLUMNS:
+        if key in r:
+            cols[column] = nt * r[key] if vehicle_total else r[key]
+    return cols
 
 
 def contact_profile(case: Case, model: str, slip: float, sinkage=None) -> pd.DataFrame:
