@@ -155,3 +155,18 @@ def test_compare_writes_a_workbook_and_a_plot(tmp_path, capsys):
     wb = openpyxl.load_workbook(book)
     assert {"Summary", "Records"} <= set(wb.sheetnames)
     wb.close()
+
+
+def test_a_plot_without_matplotlib_is_refused_before_any_work(tmp_path, capsys, monkeypatch):
+    import importlib.util
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec",
+                        lambda name, *a: None if name == "matplotlib" else real(name, *a))
+    case = tmp_path / "case.toml"
+    case.write_text(default_case_text(), encoding="utf-8")
+    code = cli.main(["compare", str(case), str(sample_records("traction")), "-o",
+                     str(tmp_path / "plot.png")])
+    out, err = capsys.readouterr()
+    assert code == 2 and "needs matplotlib" in err and out == ""
+    assert list(tmp_path.iterdir()) == [case]

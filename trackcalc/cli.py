@@ -478,6 +478,19 @@ def _with_file(exc: TrackcalcError, path) -> TrackcalcError:
     return type(exc)(text if text.startswith(str(path)) else f"{path}: {text}")
 
 
+def _add_report_targets(args, outputs: _Outputs) -> None:
+    """Check and reserve every ``-o`` of compare/fit-traction before any work."""
+    for out in args.output or []:
+        target = outputs.add("-o", out, suffixes=_REPORT_SUFFIXES)
+        if target.suffix.lower() in (".png", ".pdf", ".svg"):
+            import importlib.util
+
+            if importlib.util.find_spec("matplotlib") is None:
+                raise CaseFileError(f"-o {target}: a plot needs matplotlib: pip install "
+                                    "matplotlib (or the notebooks extra, "
+                                    "pip install 'trackcalc[notebooks]')")
+
+
 def _write_reports(outputs: _Outputs, comparison, fit=None) -> None:
     """Fill every ``-o`` target of compare/fit-traction: a workbook, the points as CSV, a plot."""
     for out in outputs:
@@ -525,8 +538,7 @@ def _save_plot(path, suffix, comparison, fit):
 
 
 def _cmd_compare(args, outputs: _Outputs) -> int:
-    for out in args.output or []:  # before any work: a bad -o costs nothing
-        outputs.add("-o", out, suffixes=_REPORT_SUFFIXES)
+    _add_report_targets(args, outputs)  # before any work: a bad -o costs nothing
     from .analysis.compare import compare_traction
 
     case = _load_case_arg(args.case)
@@ -553,8 +565,7 @@ def _parse_force(text: str, option: str) -> float:
 
 
 def _cmd_fit_traction(args, outputs: _Outputs) -> int:
-    for out in args.output or []:
-        outputs.add("-o", out, suffixes=_REPORT_SUFFIXES)
+    _add_report_targets(args, outputs)
     out_toml = _toml_target(args, outputs)
     out_case = None
     if args.case_toml:
