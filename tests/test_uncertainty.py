@@ -1,0 +1,124 @@
+"""Uncertainty carried to the results: Monte Carlo bands and the delta method (issue 12)."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+import pytest
+
+from trackcalc import default_case, sweep
+from trackcalc.analysis.sampling import sample_values
+from trackcalc.analysis.uncertainty import delta_method, monte_carlo, running_statistics
+from trackcalc.core.errors import InputError
+from trackcalc.models.case import Uncertainty
+
+SLIPS = np.array([0.05, 0.1, 0.2, 0.4])
+
+
+def uncertain(case=None, names=("soil.c_a", "soil.delta", "soil.K"), sd=(150.0, 1.0, 0.002),
+              correlation=None):
+    case = default_case() if case is None else case
+    p = len(names)
+    corr = np.eye(p) if correlation is None else np.asarray(correlation)
+    return dataclasses.replace(case, uncertainty=Uncertainty(
+        tuple(names), tuple(sd), tuple(map(tuple, corr))))
+
+
+def test_uniform_pull_monte_carlo_agrees_with_the_delta_method():
+    """Independent sds on c_a, delta and K: where the uniform model's pull is nearly
+    linear in them, the Monte Carlo mean and sd agree with the delta method within
+    4 Monte Carlo standard errors (mean: s/sqrt(N); sd: s/sqrt(2(N-1)))."""
+    case = uncertain()
+    n = 4000
+    mc = monte_carlo(case, "uniform", n=n, seed=11, slip=SLIPS).table()
+    dm = delta_method(case, "uniform", slip=SLIPS)
+    for col in ("drawbar_pull_N", "tractive_effort_N", "traction_coefficient"):
+        s = mc[f"{col}_sd"].to_numpy()
+        se_mean, se_sd = s / math.sqrt(n), s / math.sqrt(2 * (n - 1))
+        assert np.all(np.abs(mc[f"{col}_mean"] - dm[f"{col}_mean"]) < 4 * se_mean + 1e-9), col
+        assert np.all(np.abs(s - dm[f"{col}_sd"]) < 4 * se_sd + 1e-9), col
+
+
+def test_delta_method_is_the_closed_form_gradient():
+    """The uniform model's thrust per track is (A c_a + W_t tan delta) g(iL/K) (Wong's
+    closed form, drive limit not reached): with an sd on c_a alone the delta-method sd of
+    the vehicle's drawbar pull is n_t A g (1 - f_i) sd(c_a)."""
+    case = uncertain(names=("soil.c_a",), sd=(200.0,))
+    d = delta_method(case, "uniform", slip=SLIPS)
+    tr = case.track
+    lam = SLIPS * tr.contact_length / case.soil.K
+    g = 1 - (1 - np.exp(-lam)) / lam
+    expected = 2 * tr.width * tr.contact_length * g * (1 - tr.internal_loss) * 200.0
+    np.testing.assert_allclose(d["drawbar_pull_N_sd"], expected, rtol=1e-7)
+    ref = sweep(case, "uniform", SLIPS)
+    np.testing.assert_array_equal(d["drawbar_pull_N_mean"], ref["drawbar_pull_N"])
+
+
+def test_bands_are_percentiles_of_the_sampled_curves():
+    case = uncertain()
+    b = monte_carlo(case, ["uniform", "trapezoidal"], n=300, seed=2, slip=SLIPS)
+    t = b.table()
+    s = sample_values(case, 300, seed=2)
+    np.testing.assert_array_equal(b.samples.values, s.values)
+    # sample 17, solved on its own, is row 17 of the sampled values
+    keys = {f"{n.replace('.', '__')}": float(v) for n, v in zip(s.names, s.values[17],
+                                                                strict=True)}
+    one = sweep(case.replace(**keys), "trapezoidal", SLIPS)
+    np.testing.assert_allclose(b.values["trapezoidal"]["drawbar_pull_N"][17],
+                               one["drawbar_pull_N"], rtol=1e-12)
+    rows = t[t.model == "trapezoidal"]
+    v = b.values["trapezoidal"]["drawbar_pull_N"]
+    np.testing.assert_array_equal(rows["drawbar_pull_N_q975"], np.percentile(v, 97.5, axis=0))
+    np.testing.assert_array_equal(rows["drawbar_pull_N_q500"], np.median(v, axis=0))
+    assert (rows["drawbar_pull_N_q025"] < rows["drawbar_pull_N_q500"]).all()
+    d = b.derived()
+    assert set(d["result"]) == {"max_drawbar_pull_N", "slip_at_max_drawbar_pull",
+                                "max_tractive_efficiency", "slip_at_max_tractive_efficiency"}
+    mx = d[(d.model == "uniform") & (d.result == "max_drawbar_pull_N")]
+    assert mx["mean"].item() == pytest.approx(
+        b.values["uniform"]["drawbar_pull_N"].max(axis=1).mean(), rel=1e-12)
+
+
+def test_the_same_seed_gives_the_same_bands_on_a_process_pool():
+    case = uncertain()
+    serial = monte_carlo(case, "trapezoidal", n=120, seed=5, slip=SLIPS).table()
+    with ProcessPoolExecutor(max_workers=2) as ex:
+        pooled = monte_carlo(case, "trapezoidal", n=120, seed=5, slip=SLIPS,
+                             executor=ex).table()
+    assert serial.equals(pooled)
+    other = monte_carlo(case, "trapezoidal", n=120, seed=6, slip=SLIPS).table()
+    assert not serial.equals(other)
+
+
+def test_refused_samples_are_counted_not_passed_on():
+    """k_phi with an sd of 40 % of its value: about 1 draw in 200 gives k_c/b + k_phi <= 0,
+    a soil with no pressure at all (seed 1: 2 of 400).  Those samples are left out and
+    counted, with the model's reason; the rest give numbers."""
+    case = uncertain(names=("soil.k_phi",), sd=(600e3,))
+    b = monte_carlo(case, "uniform", n=400, seed=1, slip=SLIPS)
+    refused = ~b.ok["uniform"]
+    assert np.isfinite(b.values["uniform"]["drawbar_pull_N"][~refused]).all()
+    assert np.isnan(b.values["uniform"]["drawbar_pull_N"][refused]).all()
+    assert refused.sum() == 2
+    assert "2 of 400 samples refused by the model" in b.describe()
+    assert "k_c/width + k_phi" in b.describe()
+    assert b.table()["n_ok"].iloc[0] == int((~refused).sum())
+
+
+def test_running_statistics_and_refusals():
+    rng = np.random.default_rng(0)
+    v = rng.normal(3.0, 2.0, 5000)
+    t = running_statistics(v)
+    last = t.iloc[-1]
+    assert last["n"] == 5000
+    assert last["mean"] == pytest.approx(v.mean(), rel=1e-12)
+    assert last["sd"] == pytest.approx(v.std(ddof=1), rel=1e-9)
+    with pytest.raises(InputError, match="no uncertainty"):
+        monte_carlo(default_case(), "uniform", n=10)
+    with pytest.raises(InputError, match="no uncertainty"):
+        delta_method(default_case(), "uniform")
+    with pytest.raises(InputError, match="unknown model"):
+        monte_carlo(uncertain(), "tank", n=10)
