@@ -293,18 +293,99 @@ def _cmd_run(args, outputs: _Outputs) -> int:
              "-o results.csv, or pipe the output")
     else:
         _say(format_table(df))
+    bands = _run_samples(args, case, models) if args.samples is not None else None
     for out in outputs:
         if out.suffix.lower() == ".xlsx":
             from .iotools.workbook import write_workbook
 
             outputs.write(out, lambda tmp: write_workbook(
                 case, tmp, models=models, slip=case.run.slip, node_slip=node_slip,
-                sinkage=args.sinkage, results=df))
+                sinkage=args.sinkage, results=df, bands=bands))
+        elif bands is not None:  # a CSV of a sampled run is the band table
+            from .iotools.bandsheet import bands_csv_text
+
+            text = bands_csv_text(bands)
+            outputs.write(out, lambda tmp, text=text: tmp.write_text(text, encoding="utf-8"))
         else:
             outputs.write(out, lambda tmp: df.to_csv(tmp, index=False, float_format="%.10g"))
     for out in outputs.commit():
         _say(f"wrote {out}")
     return 0
+
+
+class _Progress:
+    """``samples 1200/4000 (30 %)`` on stderr, redrawn in place: only on a terminal, and
+    only once a run has taken a couple of seconds (a short run prints nothing)."""
+
+    def __init__(self, what: str, after_s: float = 2.0):
+        import time
+
+        self.what, self.after_s, self.start = what, after_s, time.perf_counter()
+        self.shown = False
+        self.live = _is_terminal(sys.stderr)
+
+    def __call__(self, done: int, total: int) -> None:
+        import time
+
+        elapsed = time.perf_counter() - self.start
+        if not self.live or (elapsed < self.after_s and not self.shown):
+            return
+        self.shown = True
+        sys.stderr.write(f"\r{self.what} {done}/{total} ({100 * done / total:.0f} %), "
+                         f"{elapsed:.0f} s")
+        sys.stderr.flush()
+
+    def close(self) -> None:
+        if self.shown:
+            sys.stderr.write("\n")
+            sys.stderr.flush()
+
+
+def _executor(args):
+    """The executor of ``--processes N`` or ``--scheduler ADDRESS``, and what closes it."""
+    if args.processes is not None and args.scheduler:
+        raise CaseFileError("--processes and --scheduler: give one of them")
+    if args.processes is not None:
+        if args.processes < 1:
+            raise CaseFileError(f"--processes {args.processes} must be a whole number >= 1")
+        from concurrent.futures import ProcessPoolExecutor
+
+        ex = ProcessPoolExecutor(max_workers=args.processes)
+        return ex, ex.shutdown
+    if args.scheduler:
+        try:
+            from distributed import Client
+        except ModuleNotFoundError:
+            raise CaseFileError("--scheduler needs dask.distributed: pip install "
+                                "'trackcalc[cluster]'") from None
+        try:
+            client = Client(args.scheduler, timeout="10s")
+        except (OSError, TimeoutError) as exc:
+            raise CaseFileError(f"--scheduler {args.scheduler}: cannot connect ({exc})") \
+                from None
+        return client.get_executor(), client.close
+    return None, lambda: None
+
+
+def _run_samples(args, case, models):
+    """The Monte Carlo bands of ``run --samples``: printed, returned for the -o files."""
+    from .analysis.uncertainty import delta_method, monte_carlo
+    from .iotools.tables import format_bands
+
+    if args.samples < 1:
+        raise CaseFileError(f"--samples {args.samples} must be a whole number >= 1")
+    executor, close = _executor(args)
+    progress = _Progress("samples")
+    try:
+        bands = monte_carlo(case, models, n=args.samples, seed=args.seed, slip=case.run.slip,
+                            executor=executor, progress=progress)
+        first_order = delta_method(case, models, slip=case.run.slip, executor=executor)
+    finally:
+        progress.close()
+        close()
+    _say()
+    _say(format_bands(bands, first_order))
+    return bands
 
 
 def _cmd_init(args, outputs: _Outputs) -> int:
@@ -660,6 +741,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-o", "--output", action="append", metavar="OUT",
                    help="write the results to OUT.csv (table) or OUT.xlsx (calculation "
                         "workbook); may be repeated")
+    p.add_argument("--samples", type=int, metavar="N",
+                   help="Monte Carlo: N samples of the case's uncertain values "
+                        "({ value, sd } in the case file); prints the bands, -o bands.csv "
+                        "writes them, -o book.xlsx adds a Bands sheet")
+    p.add_argument("--seed", type=int, default=0,
+                   help="seed of the samples (default 0): the same seed, the same bands")
+    p.add_argument("--processes", type=int, metavar="N",
+                   help="solve the samples in a local pool of N processes")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="solve the samples on a dask.distributed cluster, e.g. "
+                        "tcp://127.0.0.1:8786 (pip install 'trackcalc[cluster]')")
     p.set_defaults(func=_cmd_run)
     p = sub.add_parser("init", help="write the default case as a commented TOML file")
     p.add_argument("path", help="where to write the case file")

@@ -25,7 +25,7 @@ from .terrain import table_4_1, table_4_1_at
 
 __all__ = ["Column", "COLUMNS", "CLI_COLUMNS", "format_table", "format_records",
            "format_plate_fits", "format_two_plate", "format_record_fits",
-           "format_fit_summaries", "format_table_4_1", "format_table_4_1_at"]
+           "format_fit_summaries", "format_table_4_1", "format_table_4_1_at", "format_bands"]
 
 
 @dataclass(frozen=True)
@@ -505,4 +505,65 @@ def format_table_4_1_at(water_contents) -> str:
         lines.append(f"w = {w:4.1f} %: c_a = {at['c_a'] / 1e3:.3f} kPa, delta = "
                      f"{at['delta']:.3f} deg, c = {at['c'] / 1e3:.3f} kPa, phi = "
                      f"{at['phi']:.3f} deg")
+    return "\n".join(lines)
+
+
+def format_bands(bands, first_order=None, slips=None) -> str:
+    """The Monte Carlo bands of the drawbar pull as a table, then the derived results.
+
+    Parameters
+    ----------
+    bands : Bands
+        :func:`trackcalc.analysis.uncertainty.monte_carlo` of a case
+    first_order : pandas.DataFrame, optional
+        :func:`trackcalc.analysis.uncertainty.delta_method` of the same case and
+        slips: its standard deviation is shown beside the Monte Carlo one [-]
+    slips : sequence of float, optional
+        the slips to show; default all [-]
+
+    Returns
+    -------
+    str
+        the samples' description, the uncertain values (display units), one
+        line per model and slip (drawbar pull in kN: mean, sd, 2.5 %, median,
+        97.5 %, and the first-order sd), and per model the spread of the
+        largest pull, the best efficiency and their slips
+    """
+    from ..core.parameters import parameter
+
+    unc = bands.case.uncertainty
+    shown = []
+    for name, sd in zip(unc.names, unc.sd, strict=True):
+        table, _, key = name.partition(".")
+        p = parameter(table, key)
+        unit = "" if p.display_unit in ("", "-") else f" {p.display_unit}"
+        shown.append(f"{name} ± {p.to_display(sd):.4g}{unit}")
+    lines = ["Monte Carlo: " + bands.describe().replace("\n", "\n  "),
+             "uncertain (sd; the means are the case's values): " + ", ".join(shown),
+             "drawbar pull F_h [kN] over the samples"
+             + ("; first-order sd from the delta method" if first_order is not None else "")]
+    head = (f"{'model':<13}{'slip %':>7}{'mean':>10}{'sd':>9}{'2.5 %':>10}{'median':>10}"
+            f"{'97.5 %':>10}" + (f"{'1st-order sd':>14}" if first_order is not None else ""))
+    lines += [head, "-" * len(head)]
+    t = bands.table()
+    for k, rec in enumerate(t.to_dict("records")):
+        if slips is not None and not np.any(np.isclose(rec["slip"], slips)):
+            continue
+        row = (f"{rec['model']:<13}{100 * rec['slip']:>7.1f}"
+               + "".join(f"{rec[f'drawbar_pull_N_{s}'] / 1e3:>{w}.3f}" for s, w in
+                         (("mean", 10), ("sd", 9), ("q025", 10), ("q500", 10), ("q975", 10))))
+        if first_order is not None:
+            row += f"{first_order['drawbar_pull_N_sd'].iloc[k] / 1e3:>14.3f}"
+        lines.append(row)
+    lines.append("")
+    lines.append(f"{'model':<13}{'of each sampled curve':<34}{'mean':>9}{'sd':>9}{'2.5 %':>9}"
+                 f"{'97.5 %':>9}")
+    texts = {"max_drawbar_pull_N": ("largest drawbar pull [kN]", 1e-3),
+             "slip_at_max_drawbar_pull": ("slip of the largest pull [%]", 100.0),
+             "max_tractive_efficiency": ("best tractive efficiency [%]", 100.0),
+             "slip_at_max_tractive_efficiency": ("slip of the best efficiency [%]", 100.0)}
+    for rec in bands.derived().to_dict("records"):
+        text, scale = texts[rec["result"]]
+        lines.append(f"{rec['model']:<13}{text:<34}" + "".join(
+            f"{rec[s] * scale:>9.3f}" for s in ("mean", "sd", "q025", "q975")))
     return "\n".join(lines)

@@ -1894,7 +1894,7 @@ def build_workbook(case: Case, models=None, slip=None, node_slip=0.2, sinkage=No
 
 
 def write_workbook(case: Case, path, models=None, slip=None, node_slip=0.2, sinkage=None,
-                   results=None) -> Path:
+                   results=None, bands=None) -> Path:
     """Write the calculation workbook of a case to an ``.xlsx`` file, atomically.
 
     Parameters
@@ -1916,6 +1916,10 @@ def write_workbook(case: Case, path, models=None, slip=None, node_slip=0.2, sink
     results : pandas.DataFrame, optional
         a sweep of this case (:func:`trackcalc.sweep`) to write instead of
         computing it; its models and slips then define the run [-]
+    bands : Bands, optional
+        Monte Carlo bands of the case (:func:`trackcalc.analysis.uncertainty.monte_carlo`):
+        adds a Bands sheet and its chart before About
+        (:func:`trackcalc.iotools.bandsheet.write_bands_sheet`) [-]
 
     Returns
     -------
@@ -1946,6 +1950,13 @@ def write_workbook(case: Case, path, models=None, slip=None, node_slip=0.2, sink
         raise CaseFileError(f"cannot write {p}: it is a folder")
     book = build_workbook(case, models=models, slip=slip, node_slip=node_slip, sinkage=sinkage,
                           results=results)
+    if bands is not None:
+        from .bandsheet import write_bands_sheet  # the bands import the analysis layer
+
+        wb = book.workbook
+        write_bands_sheet(wb, bands)
+        for name in ("Bands", "Bands chart"):  # before About, which stays last
+            wb.move_sheet(name, offset=wb.sheetnames.index("About") - wb.sheetnames.index(name))
     try:
         return write_atomic(p, lambda tmp: book.workbook.save(tmp))
     except OSError as exc:
