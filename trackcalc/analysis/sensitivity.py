@@ -508,10 +508,12 @@ def _correlations(case: Case, names) -> list[str]:
 
 def _indices(f_a, f_b, f_ab):
     """scipy's Saltelli 2010 / Jansen 1999 estimates from the evaluations: (2, M, p)."""
-    n = f_a.shape[-1]
+    m, n = f_a.shape
+    if m == 1 and f_ab.shape[0] == 1:  # scipy squeezes one key at one slip to a scalar and
+        f_a, f_b, f_ab = (np.concatenate([f, f], axis=-2) for f in (f_a, f_b, f_ab))  # fails
     res = stats.sobol_indices(func={"f_A": f_a, "f_B": f_b, "f_AB": f_ab}, n=n)
-    first = np.asarray(res.first_order, dtype=float).reshape(f_a.shape[0], -1)
-    total = np.asarray(res.total_order, dtype=float).reshape(f_a.shape[0], -1)
+    first = np.asarray(res.first_order, dtype=float).reshape(f_a.shape[0], -1)[:m]
+    total = np.asarray(res.total_order, dtype=float).reshape(f_a.shape[0], -1)[:m]
     return np.stack([first, total])
 
 
