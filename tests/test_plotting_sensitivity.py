@@ -1,0 +1,94 @@
+"""Tests of the sensitivity plots of trackcalc.ui.plotting: what is drawn is the study's data."""
+
+import dataclasses
+
+import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
+
+import trackcalc
+from trackcalc.analysis.sensitivity import SensitivityWarning, one_at_a_time, sobol_indices
+from trackcalc.core.errors import InputError
+from trackcalc.models.case import Uncertainty
+from trackcalc.ui.plotting import plot_sobol, plot_tornado
+
+matplotlib.use("Agg")  # no display, as tests/test_plotting.py
+
+
+@pytest.fixture(autouse=True)
+def _close_figures():
+    yield
+    plt.close("all")
+
+
+@pytest.fixture(scope="module")
+def case():
+    return dataclasses.replace(trackcalc.default_case(), uncertainty=Uncertainty(
+        ("soil.c_a", "soil.delta", "soil.K"), (300.0, 1.0, 0.03),
+        ((1.0, -0.9, 0.0), (-0.9, 1.0, 0.0), (0.0, 0.0, 1.0))))
+
+
+@pytest.fixture(scope="module")
+def oat(case):
+    return one_at_a_time(case, "uniform", [0.2, 0.4], names="c_a, delta, K, internal_loss")
+
+
+@pytest.fixture(scope="module")
+def indices(case):
+    with pytest.warns(SensitivityWarning):
+        return sobol_indices(case, "uniform", 0.2, names="c_a, delta, K, internal_loss", n=64)
+
+
+def test_tornado_bars_are_the_swings(oat):
+    fig, ax, art = plot_tornado(oat, slip=0.4)
+    rows = oat.table[oat.table["slip"] == 0.4]
+    assert art["keys"] == rows["name"].tolist()
+    base = rows["base_result"].iloc[0] / 1e3
+    assert art["base"].get_xdata()[0] == pytest.approx(base)
+    y = [bar.get_y() + bar.get_height() / 2 for bar in art["low"]]
+    assert y == sorted(y, reverse=True)  # the largest swing on top
+    for bar, lo in zip(art["low"], rows["low_result"], strict=True):
+        assert bar.get_x() == pytest.approx(base)
+        assert bar.get_x() + bar.get_width() == pytest.approx(lo / 1e3, rel=1e-12)
+    ends = [b.get_x() + b.get_width() for b in art["high"]]
+    np.testing.assert_allclose(ends, rows["high_result"] / 1e3, rtol=1e-12)
+    assert "[kN]" in ax.get_xlabel()
+
+
+def test_tornado_marks_a_step_at_the_edge(oat):
+    _, ax, _ = plot_tornado(oat, slip=0.2)  # K: 25 mm - 30 mm stops at 0
+    labels = [t.get_text() for t in ax.get_yticklabels()]
+    assert any("0 mm*" in t for t in labels)
+    assert any("valid range's edge" in t.get_text() for t in ax.texts)
+
+
+def test_tornado_takes_the_table_and_needs_a_slip_of_several(oat):
+    with pytest.raises(InputError, match="give slip="):
+        plot_tornado(oat)
+    with pytest.raises(InputError, match="no slip 0.3"):
+        plot_tornado(oat, slip=0.3)
+    one = oat.table[oat.table["slip"] == 0.2]
+    _, ax, art = plot_tornado(one)
+    assert len(art["low"]) == 4
+
+
+def test_sobol_bars_and_whiskers_are_the_indices(indices):
+    fig, ax, art = plot_sobol(indices)
+    t = indices.table
+    assert art["keys"] == t["name"].tolist()
+    np.testing.assert_array_equal([b.get_width() for b in art["ST"]], t["ST"])
+    np.testing.assert_array_equal([b.get_width() for b in art["S1"]], t["S1"])
+    segments = art["ST_whiskers"].lines[2][0].get_segments()
+    for seg, lo, hi, st in zip(segments, t["ST_lo"], t["ST_hi"], t["ST"], strict=True):
+        assert seg[0][0] == pytest.approx(min(lo, st)) and seg[1][0] == pytest.approx(hi)
+    assert "correlations are ignored" in ax.get_title()
+    assert ax.get_xlim()[1] >= 1.0
+
+
+def test_plots_save(oat, indices, tmp_path):
+    fig, axes = plt.subplots(1, 2, figsize=(16, 5), layout="constrained")
+    plot_tornado(oat, ax=axes[0], slip=0.2)
+    plot_sobol(indices, ax=axes[1])
+    fig.savefig(tmp_path / "s.png", dpi=60)
+    assert (tmp_path / "s.png").stat().st_size > 1000
