@@ -619,6 +619,116 @@ def _cmd_fit_traction(args, outputs: _Outputs) -> int:
     return 0
 
 
+_SENSITIVITY_SUFFIXES = (".csv", ".xlsx", ".png", ".pdf", ".svg")
+
+
+def _parse_one_slip(text: str) -> float:
+    from .core.units import parse_number
+
+    try:
+        slip = parse_number(text.strip())
+    except ValueError:
+        raise CaseFileError(f"--slip {text!r} must be one slip, a number in [0, 1], e.g. 0.2") \
+            from None
+    if not 0.0 <= slip <= 1.0:
+        raise CaseFileError(f"--slip {text} is outside the valid range [0, 1]")
+    return slip
+
+
+def _cmd_sensitivity(args, outputs: _Outputs) -> int:
+    for out in args.output or []:  # before any work: a bad -o costs nothing
+        target = outputs.add("-o", out, suffixes=_SENSITIVITY_SUFFIXES)
+        if target.suffix.lower() in (".png", ".pdf", ".svg"):
+            import importlib.util
+
+            if importlib.util.find_spec("matplotlib") is None:
+                raise CaseFileError(f"-o {target}: a plot needs matplotlib: pip install "
+                                    "matplotlib (or the notebooks extra, "
+                                    "pip install 'trackcalc[notebooks]')")
+    slip = _parse_one_slip(args.slip)
+    if args.model not in MODEL_NAMES:
+        raise CaseFileError(f"--model: unknown model {args.model!r}; valid models: "
+                            f"{', '.join(MODEL_NAMES)}")
+    n = args.samples
+    if n < 0 or n == 1 or n & (n - 1):
+        import math
+
+        good = 2 ** max(1, round(math.log2(max(n, 2))))
+        raise CaseFileError(f"--samples {n} must be 0 (no Sobol indices) or a power of 2 "
+                            f"(the balance of Sobol' points), e.g. {good}")
+    from .analysis.sensitivity import (
+        SensitivityWarning,
+        one_at_a_time,
+        sensitivity_table,
+        sobol_indices,
+    )
+
+    case = _load_case_arg(args.case)
+    _say(f"trackcalc {__version__}: sensitivity of {case.origin}")
+    if not case.uncertainty:
+        _say("the case gives no uncertainty: every key moved by +-10 % of its value (one at a "
+             "time)" + ("" if args.samples == 0 else "; for the Sobol indices, sd = 10 % / "
+                        "1.96 (+-10 % as a 95 % interval)"))
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", SensitivityWarning)
+        try:
+            oat = one_at_a_time(case, args.model, slip, names=args.keys, result=args.result)
+            indices = None if args.samples == 0 else sobol_indices(
+                case, args.model, slip, names=args.keys, result=args.result, n=args.samples,
+                seed=args.seed)
+        except TrackcalcError as exc:
+            raise _with_file(exc, args.case) from None
+    _say()
+    _say(oat.summary())
+    if indices is not None:
+        _say()
+        _say(indices.summary())
+    _print_warnings(caught, SensitivityWarning)
+    table = sensitivity_table(oat, indices)
+    for out in outputs:
+        suffix = out.suffix.lower()
+        if suffix == ".csv":
+            outputs.write(out, lambda tmp: table.to_csv(tmp, index=False, float_format="%.10g"))
+        elif suffix == ".xlsx":
+            outputs.write(out, lambda tmp: _write_sensitivity_xlsx(tmp, table, oat, indices))
+        else:
+            outputs.write(out, lambda tmp, suffix=suffix: _save_sensitivity_plot(
+                tmp, suffix, oat, indices))
+    for out in outputs.commit():
+        _say(f"wrote {out}")
+    return 0
+
+
+def _write_sensitivity_xlsx(path, table, oat, indices):
+    import pandas as pd
+
+    notes = list(oat.notes) + (list(indices.notes) if indices is not None else [])
+    with pd.ExcelWriter(path, engine="openpyxl") as book:
+        table.to_excel(book, sheet_name="Sensitivity", index=False)
+        pd.DataFrame({"note": notes}).to_excel(book, sheet_name="Notes", index=False)
+
+
+def _save_sensitivity_plot(path, suffix, oat, indices):
+    import matplotlib
+
+    matplotlib.use("Agg")  # headless: no display needed
+    import matplotlib.pyplot as plt
+
+    from .ui.plotting import plot_sobol, plot_tornado
+
+    rows = len(oat.table)
+    panels = 1 if indices is None else 2
+    fig, axes = plt.subplots(1, panels, figsize=(9.0 * panels, 1.8 + 0.6 * rows),
+                             squeeze=False, constrained_layout=True)
+    plot_tornado(oat, ax=axes[0, 0])
+    if indices is not None:
+        plot_sobol(indices, ax=axes[0, 1])
+    try:
+        fig.savefig(path, format=suffix[1:], dpi=120, bbox_inches="tight")
+    finally:
+        plt.close(fig)
+
+
 def _cmd_app(args, outputs: _Outputs) -> int:  # writes no file: outputs stays empty
     try:
         from .ui.app import main as app_main
@@ -714,6 +824,28 @@ def build_parser() -> argparse.ArgumentParser:
                    help="write the whole case with the calibrated values put in, a case file "
                         "that trackcalc run reads")
     p.set_defaults(func=_cmd_fit_traction)
+    p = sub.add_parser("sensitivity",
+                       help="which input moves a result most: one-at-a-time +-1 sd swings "
+                            "and Sobol indices at one slip")
+    p.add_argument("case", help="TOML case file, or a workbook trackcalc wrote; its "
+                   "uncertainty ({ value = ..., sd = ... }) gives the sds (else +-10 %%)")
+    p.add_argument("--slip", required=True, help="the slip, in [0, 1], e.g. 0.2")
+    p.add_argument("--model", default="trapezoidal",
+                   help=f"the model ({', '.join(MODEL_NAMES)}; default trapezoidal)")
+    p.add_argument("--result", default="drawbar_pull_N",
+                   help="the result column (default drawbar_pull_N; also tractive_effort_N, "
+                        "tractive_efficiency, ...)")
+    p.add_argument("--keys", help="comma-separated case keys, e.g. soil.K,soil.c_a (default: "
+                   "the case's uncertain keys, or the soil's c_a, delta, K, n, k_c, k_phi)")
+    p.add_argument("--samples", type=int, default=1024,
+                   help="Sobol base sample, a power of 2 (default 1024; the model is solved "
+                        "samples x (keys + 2) times); 0: one at a time only")
+    p.add_argument("--seed", type=int, default=0, help="seed of the Sobol sample (default 0)")
+    p.add_argument("-o", "--output", action="append", metavar="OUT",
+                   help="write OUT.csv (one row per key: swings and indices), OUT.xlsx (the "
+                        "same and the notes) or OUT.png/.pdf/.svg (tornado chart and Sobol "
+                        "indices); may be repeated")
+    p.set_defaults(func=_cmd_sensitivity)
     p = sub.add_parser("app", help="open the dashboard in the browser (needs the app extra)")
     p.add_argument("case", nargs="?",
                    help="TOML case file or workbook to open with (default: the built-in case)")

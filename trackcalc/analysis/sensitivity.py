@@ -96,7 +96,8 @@ from ..models.sweep import MODELS
 from .calibrate import free_parameter
 
 __all__ = ["SensitivityWarning", "SensitivityInput", "OneAtATime", "SobolIndices",
-           "sensitivity_inputs", "one_at_a_time", "sobol_indices", "result_unit",
+           "sensitivity_inputs", "one_at_a_time", "sobol_indices", "sensitivity_table",
+           "result_unit",
            "DEFAULT_STEP", "INTERVAL_Z", "CONFIDENCE", "BOOTSTRAP_RESAMPLES"]
 
 #: The step of a key without a standard deviation, a fraction of its value [-].
@@ -632,3 +633,29 @@ def sobol_indices(case: Case, model: str, slip, names=None, result: str = "drawb
         np.stack([low[0], high[0]], axis=-1), np.stack([low[1], high[1]], axis=-1),
         both.mean(axis=1), both.std(axis=1), int(n), int(seed), int(values.shape[0]),
         CONFIDENCE, tuple(correlated), tuple(notes))
+
+
+def sensitivity_table(oat: OneAtATime, indices: SobolIndices | None = None) -> pd.DataFrame:
+    """Both studies in one table, one row per slip and key, in the one-at-a-time order.
+
+    Columns: ``slip``, ``name``, ``label``, ``unit``, ``value``, ``step``,
+    ``source``, ``low_value``, ``high_value`` (SI; the key's display unit is
+    ``unit``, its SI value ``scale``), ``low_edge``, ``high_edge``,
+    ``base_result``, ``low_result``, ``high_result``, ``swing`` (the result's
+    SI unit) and, with ``indices`` at the same slips, ``sobol_sd`` (SI),
+    ``S1``, ``S1_lo``, ``S1_hi``, ``ST``, ``ST_lo``, ``ST_hi``.
+
+    Examples
+    --------
+    >>> from trackcalc import default_case
+    >>> case = default_case()
+    >>> t = sensitivity_table(one_at_a_time(case, "uniform", 0.2, names="K"),
+    ...                       sobol_indices(case, "uniform", 0.2, names="K", n=8))
+    >>> t[["name", "swing", "ST"]].round(1).values.tolist()  # n = 8: a rough ST
+    [['soil.K', 275.3, 1.2]]
+    """
+    table = oat.table.drop(columns="scale").copy()
+    if indices is None:
+        return table
+    s = indices.table.drop(columns=["label", "source"]).rename(columns={"sd": "sobol_sd"})
+    return table.merge(s, on=["slip", "name"], how="left", validate="one_to_one")

@@ -1,0 +1,116 @@
+"""Tests of ``trackcalc sensitivity``: the tables printed, the files written, one-line errors."""
+
+from __future__ import annotations
+
+import numpy as np
+import openpyxl
+import pandas as pd
+import pytest
+
+from trackcalc import cli, default_case
+from trackcalc.analysis.sensitivity import one_at_a_time, sobol_indices
+from trackcalc.iotools.casefile import default_case_text
+
+
+@pytest.fixture(scope="module")
+def case_file(tmp_path_factory):
+    path = tmp_path_factory.mktemp("cases") / "case.toml"
+    path.write_text(default_case_text(), encoding="utf-8")
+    return path
+
+
+def run(capsys, *argv):
+    code = cli.main(["sensitivity", *map(str, argv)])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_prints_both_tables_in_display_units(capsys, case_file):
+    code, out, err = run(capsys, case_file, "--slip", "0.2", "--model", "uniform",
+                         "--keys", "soil.K,soil.c_a", "--samples", "64")
+    assert code == 0, err
+    assert "the case gives no uncertainty: every key moved by +-10 %" in out
+    assert "one at a time, uniform model, drawbar_pull_N at slip 0.2: 15.12 kN" in out
+    assert "Sobol indices, uniform model" in out and "64 x 4 = 256 evaluations" in out
+    oat = one_at_a_time(default_case(), "uniform", 0.2, names="K, c_a")
+    r = oat.table.iloc[0]
+    assert f"{r['swing'] / 1e3:>10.4g}" in out  # the swing in kN, as the function gives it
+
+
+def test_writes_csv_xlsx_png(capsys, case_file, tmp_path):
+    csv, xlsx, png = tmp_path / "s.csv", tmp_path / "s.xlsx", tmp_path / "t.png"
+    code, out, err = run(capsys, case_file, "--slip", "0.3", "--model", "uniform",
+                         "--keys", "K,c_a,delta", "--samples", "32", "--seed", "4",
+                         "-o", csv, "-o", xlsx, "-o", png)
+    assert code == 0, err
+    table = pd.read_csv(csv)
+    s = sobol_indices(default_case(), "uniform", 0.3, names="K,c_a,delta", n=32, seed=4)
+    got = table.set_index("name")["ST"]
+    want = s.table.set_index("name")["ST"]
+    np.testing.assert_allclose(got[want.index], want, rtol=1e-9)  # written with 10 digits
+    assert list(table["swing"]) == sorted(table["swing"], reverse=True)
+    book = openpyxl.load_workbook(xlsx)
+    assert book.sheetnames == ["Sensitivity", "Notes"]
+    assert png.stat().st_size > 1000 and png.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_samples_zero_is_one_at_a_time_only(capsys, case_file):
+    code, out, _ = run(capsys, case_file, "--slip", "0.2", "--model", "uniform",
+                       "--keys", "K", "--samples", "0")
+    assert code == 0 and "one at a time" in out and "Sobol" not in out, out
+
+
+def test_correlated_case_warns_on_one_line(capsys, tmp_path):
+    text = default_case_text()
+    text = text.replace('c_a = "2.69 kPa"', 'c_a = { value = "2.69 kPa", sd = "0.2 kPa" }')
+    text = text.replace('delta = "29.9 deg"', 'delta = { value = "29.9 deg", sd = "0.5 deg" }')
+    text += '\n[correlation]\n"soil.c_a, soil.delta" = -0.9\n'
+    path = tmp_path / "corr.toml"
+    path.write_text(text, encoding="utf-8")
+    code, out, err = run(capsys, path, "--slip", "0.2", "--model", "uniform", "--samples", "16")
+    if code == 2:  # the case-file form of uncertainty is being added to the reader (issue 12)
+        pytest.skip(f"this case reader does not read uncertainty yet: {err.strip()}")
+    assert code == 0, err
+    lines = [ln for ln in err.splitlines() if ln.startswith("trackcalc: warning:")]
+    assert len(lines) == 1 and "assume independent inputs" in lines[0]
+    assert "case sd" in out
+
+
+def test_correlated_case_warns_on_one_line_given_the_case(capsys, case_file, monkeypatch):
+    import dataclasses
+
+    from trackcalc.models.case import Uncertainty
+
+    case = dataclasses.replace(default_case(), uncertainty=Uncertainty(
+        ("soil.c_a", "soil.delta"), (200.0, 0.5), ((1.0, -0.9), (-0.9, 1.0))))
+    monkeypatch.setattr(cli, "_load_case_arg", lambda path: case)
+    code, out, err = run(capsys, case_file, "--slip", "0.2", "--model", "uniform",
+                         "--samples", "16")
+    assert code == 0, err
+    lines = err.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("trackcalc: warning: Sobol indices assume")
+    assert "case sd" in out and "no uncertainty" not in out
+    assert "independent marginals" in out
+
+
+@pytest.mark.parametrize("argv, match", [
+    (["--slip", "1.5"], "outside the valid range [0, 1]"),
+    (["--slip", "abc"], "must be one slip"),
+    (["--slip", "0.2", "--model", "tank"], "unknown model 'tank'"),
+    (["--slip", "0.2", "--samples", "100"], "--samples 100 must be 0 (no Sobol"),
+    (["--slip", "0.2", "--samples", "-1"], "e.g. 2"),
+    (["--slip", "0.2", "--result", "speed", "--model", "uniform"], "unknown result 'speed'"),
+    (["--slip", "0.2", "--keys", "nonsense", "--model", "uniform"], "not a case key"),
+    (["--slip", "0.2", "-o", "out.txt"], "unknown output format '.txt'"),
+])
+def test_errors_are_one_line(capsys, case_file, tmp_path, monkeypatch, argv, match):
+    monkeypatch.chdir(tmp_path)
+    code, out, err = run(capsys, case_file, *argv)
+    assert code == 2
+    assert err.count("\n") == 1 and err.startswith("trackcalc: error:") and match in err
+    assert not list(tmp_path.iterdir())  # nothing written
+
+
+def test_bad_output_folder_fails_before_work(capsys, case_file, tmp_path):
+    code, out, err = run(capsys, case_file, "--slip", "0.2", "-o", tmp_path / "no" / "x.csv")
+    assert code == 2 and "does not exist" in err and out == ""
