@@ -1,0 +1,80 @@
+"""Benchmark: ``trackcalc run --samples`` end to end, start-up included.
+
+Run from the repository root::
+
+    /tmp/venv/bin/python bench/bench_samples.py [--processes 2]
+
+Issue 12's goals on this machine: the trapezoidal model, 10,000 samples x 61
+slips, in at most 6 s; the flexible model, 1,000 samples x 61 slips, in at
+most 40 s, each through ``trackcalc run CASE --samples N`` in a fresh
+process (start-up, reading the case, the samples, the delta method beside
+them, the printed bands and a bands CSV).  The case is the default case
+with standard deviations on c_a, delta and K (correlated, as a shear fit
+gives them) and on k_phi.
+"""
+
+from __future__ import annotations
+
+import argparse
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from trackcalc.iotools.casefile import default_case_text
+
+UNCERTAIN = """
+[soil]
+c_a = { value = "2.69 kPa", sd = "0.2 kPa" }
+delta = { value = "29.9 deg", sd = "1.0 deg" }
+K = { value = "25 mm", sd = "3 mm" }
+k_phi = { value = "1515.04 kN/m^(n+2)", sd = "100 kN/m^(n+2)" }
+
+[correlation]
+"soil.c_a, soil.delta" = -0.9
+"""
+
+
+def uncertain_case_text() -> str:
+    """The default case with the [soil] values above replaced and a [correlation] table."""
+    import tomllib
+
+    base = tomllib.loads(default_case_text())
+    lines = []
+    for line in default_case_text().splitlines():
+        key = line.split("=")[0].strip()
+        if key in ("c_a", "delta", "K", "k_phi") and "=" in line:
+            continue  # given below, with their sd
+        lines.append(line)
+    text = "\n".join(lines)
+    extra = dict(line.split(" = ", 1) for line in UNCERTAIN.split("[soil]")[1].split(
+        "[correlation]")[0].strip().splitlines())
+    text = text.replace("[soil]\n", "[soil]\n" + "\n".join(f"{k} = {v}" for k, v in
+                                                            extra.items()) + "\n", 1)
+    del base
+    return text + "\n[correlation]\n" + UNCERTAIN.split("[correlation]")[1].strip() + "\n"
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--processes", type=int, default=None)
+    args = ap.parse_args(argv)
+    with tempfile.TemporaryDirectory() as tmp:
+        case = Path(tmp) / "uncertain.toml"
+        case.write_text(uncertain_case_text(), encoding="utf-8")
+        for model, n in (("trapezoidal", 10_000), ("flexible", 1_000)):
+            cmd = [sys.executable, "-m", "trackcalc.cli", "run", str(case), "--model", model,
+                   "--slip", "0:0.6:61", "--samples", str(n), "-o", str(Path(tmp) / "b.csv")]
+            if args.processes:
+                cmd += ["--processes", str(args.processes)]
+            t0 = time.perf_counter()
+            run = subprocess.run(cmd, capture_output=True, text=True)
+            dt = time.perf_counter() - t0
+            status = "ok" if run.returncode == 0 else f"exit {run.returncode}: {run.stderr}"
+            print(f"{model}: {n} samples x 61 slips, end to end {dt:.2f} s ({status})")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
