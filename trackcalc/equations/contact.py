@@ -297,13 +297,40 @@ class ContactForces:
     moment: np.ndarray
 
 
+def _node_sum(*factors):
+    """Sum over the node axis (the last) of the product of broadcasting factors.
+
+    Factors constant along the node axis (scalars, a trailing axis of length
+    1) multiply the sum; the others are contracted by ``numpy.einsum``
+    without forming their broadcast product.
+    """
+    const, varying = [], []
+    for f in factors:
+        (varying if f.ndim and f.shape[-1] > 1 else const).append(f)
+    if varying:
+        ops = np.broadcast_arrays(*varying) if len(varying) > 1 else varying
+        total = np.einsum(",".join(["...n"] * len(ops)) + "->...", *ops)
+    else:  # one node: the product itself
+        total = np.ones(())
+    for f in const:
+        total = total * (f[..., 0] if f.ndim else f)
+    return total
+
+
 def integrate_contact_stresses(arc_length, horizontal_distance, slope, weights, pressure,
                                slip, c_a, delta, K, width, pressure_weights=None):
     r"""Integrate normal and frictional stress over a contact profile.
 
     The node axis is the last one; every argument broadcasts against the
     others, so one call integrates a whole slip sweep (slip of shape
-    ``(m, 1)`` against nodes of shape ``(n,)`` or ``(m, n)``).
+    ``(m, 1)`` against nodes of shape ``(n,)`` or ``(m, n)``).  The soil
+    and track parameters (``c_a``, ``delta``, ``K``, ``width``) may be
+    arrays too, shaped like ``slip`` (a trailing node axis of length 1), so
+    that one call integrates many parameter sets.  On a level contact
+    (``slope`` 0) the sums over the nodes are contractions
+    (``numpy.einsum``): a pressure basis of shape
+    ``(k, n)`` against slips ``(m, 1, 1)`` costs the ``(m, 1, n)`` shear
+    factor and ``m k n`` multiply-adds, not ``(m, k, n)`` temporaries.
 
     Parameters
     ----------
@@ -371,15 +398,29 @@ def integrate_contact_stresses(arc_length, horizontal_distance, slope, weights, 
     theta = np.asarray(slope, dtype=float)
     w = np.asarray(weights, dtype=float)
     wp = w if pressure_weights is None else np.asarray(pressure_weights, dtype=float)
-    j = shear_displacement(arc_length, horizontal_distance, slip)
+    x = np.asarray(horizontal_distance, dtype=float)
+    j = shear_displacement(arc_length, x, slip)
     shear = -np.expm1(-j / K)
-    cos_t, sin_t = np.cos(theta), np.sin(theta)
-    # tau = (c_a + p tan(delta)) (1 - exp(-j/K)), split into its adhesion part
-    # (smooth) and its pressure part (integrated with the pressure weights)
-    ta, tp = w * c_a * shear, wp * p * tan_d * shear
-    thrust = b * np.sum((ta + tp) * cos_t, axis=-1)
-    dv = wp * p * cos_t + (ta + tp) * sin_t
-    vertical = b * np.sum(dv, axis=-1)
-    moment = b * np.sum(dv * np.asarray(horizontal_distance, dtype=float), axis=-1)
-    resistance = b * np.sum(wp * p * sin_t, axis=-1)
+    if theta.ndim == 0 and float(theta) == 0.0:
+        # a level contact (the flat models, many parameter sets at once): the
+        # sums as contractions, without (sets, basis, nodes) temporaries
+        thrust = _node_sum(b, c_a, w, shear) + _node_sum(b, tan_d, wp, p, shear)
+        vertical = _node_sum(b, wp, p)
+        moment = _node_sum(b, wp, p, x)
+        resistance = np.zeros(np.shape(vertical))
+        # the vertical force and its moment have the shape of the thrust, as
+        # the node-by-node sums below give them
+        shape = np.broadcast_shapes(np.shape(thrust), np.shape(vertical))
+        vertical = np.array(np.broadcast_to(vertical, shape))
+        moment = np.array(np.broadcast_to(moment, np.broadcast_shapes(shape, np.shape(moment))))
+    else:
+        cos_t, sin_t = np.cos(theta), np.sin(theta)
+        # tau = (c_a + p tan(delta)) (1 - exp(-j/K)), split into its adhesion part
+        # (smooth) and its pressure part (integrated with the pressure weights)
+        ta, tp = w * c_a * shear, wp * p * tan_d * shear
+        thrust = b * np.sum((ta + tp) * cos_t, axis=-1)
+        dv = wp * p * cos_t + (ta + tp) * sin_t
+        vertical = b * np.sum(dv, axis=-1)
+        moment = b * np.sum(dv * x, axis=-1)
+        resistance = b * np.sum(wp * p * sin_t, axis=-1)
     return ContactForces(thrust=thrust, vertical=vertical, resistance=resistance, moment=moment)
