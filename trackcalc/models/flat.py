@@ -11,6 +11,7 @@ trapezoidal
 
 from __future__ import annotations
 
+import dataclasses
 import warnings
 
 import numpy as np
@@ -38,7 +39,29 @@ from .case import Case
 from .results import check_slip, internal_terms, track_result
 from .validity import check_load_bearing, check_sinkage
 
-__all__ = ["uniform_track", "trapezoidal_track", "flat_nodes", "linear_nodes"]
+__all__ = ["uniform_track", "trapezoidal_track", "flat_nodes", "linear_nodes", "flat_points"]
+
+
+def _node_axis(value, k=1):
+    """A case value with ``k`` trailing axes of length 1, to meet the node axis.
+
+    A case whose values are per-point arrays (:func:`flat_points`) meets the
+    integrator's nodes this way; a scalar becomes an array of shape ``(1,) * k``.
+    """
+    v = np.asarray(value, dtype=float)
+    return v.reshape(v.shape + (1,) * k)
+
+
+def _at(case: Case, idx):
+    """The case at the points ``idx``: its per-point arrays indexed, scalars kept."""
+    changes = {}
+    for table in ("soil", "vehicle", "track"):
+        obj = getattr(case, table)
+        arrays = {k: v[idx] for k, v in vars(obj).items()
+                  if isinstance(v, np.ndarray) and v.ndim}
+        if arrays:
+            changes[table] = dataclasses.replace(obj, **arrays)
+    return dataclasses.replace(case, **changes) if changes else case
 
 
 def flat_nodes(case: Case):
@@ -107,7 +130,8 @@ def _linear_state(case: Case, slip, xcp, t, w, basis=None):
     lc, arc, wl, p = linear_nodes(case, xcp, t, w)
     if basis is None:
         forces = integrate_contact_stresses(arc, arc, 0.0, wl, p, slip[..., None],
-                                            sh.cohesion, sh.angle, s.K, tr.width)
+                                            _node_axis(sh.cohesion), _node_axis(sh.angle),
+                                            _node_axis(s.K), _node_axis(tr.width))
     else:
         full = lc.length >= tr.contact_length * (1 - 1e-12)
         ps, pe = lc.p_start[:, None], lc.p_end[:, None]
@@ -116,9 +140,12 @@ def _linear_state(case: Case, slip, xcp, t, w, basis=None):
             q = np.broadcast_to(q, (len(ps), 3))  # a slip-independent term has no slip axis
             parts.append(q[:, 0] + ps[:, 0] * q[:, 1] + pe[:, 0] * q[:, 2])
         if not np.all(full):
+            sub = _at(case, ~full)
+            ss, sl = sub.soil, sub.shear_law
             rest = integrate_contact_stresses(arc[~full], arc[~full], 0.0, wl[~full], p[~full],
-                                              slip[~full, None], sh.cohesion, sh.angle, s.K,
-                                              tr.width)
+                                              slip[~full, None], _node_axis(sl.cohesion),
+                                              _node_axis(sl.angle), _node_axis(ss.K),
+                                              _node_axis(sub.track.width))
             for q, r in zip(parts, (rest.thrust, rest.vertical, rest.resistance, rest.moment),
                             strict=True):
                 q[~full] = r
@@ -159,13 +186,15 @@ def _trapezoid_superposed(case: Case, i, t, w):
     s, v, tr, sh = case.soil, case.vehicle, case.track, case.shear_law
     L, Wt, b = tr.contact_length, case.track_load, tr.width
     alpha = v.drawbar_height / Wt  # d x_cp / dF: metres of x_cp per newton of pull per track
-    x = L * t
+    x = _node_axis(L, 2) * t
     # basis: the adhesion alone, then the pressures 1 - x/L and x/L [Pa] without
     # adhesion, so that the parts add without cancelling
     basis = np.stack([np.zeros_like(t), 1.0 - t, t])
-    adhesion = np.array([sh.cohesion, 0.0, 0.0])[:, None]
-    f = integrate_contact_stresses(x, x, 0.0, L * w, basis, i[:, None, None], adhesion,
-                                   sh.angle, s.K, b)
+    c = np.asarray(sh.cohesion, dtype=float)
+    adhesion = np.stack([c, np.zeros_like(c), np.zeros_like(c)], axis=-1)[..., None]
+    f = integrate_contact_stresses(x, x, 0.0, _node_axis(L, 2) * w, basis, i[:, None, None],
+                                   adhesion, _node_axis(sh.angle, 2), _node_axis(s.K, 2),
+                                   _node_axis(b, 2))
     Fc, Fs, Fe = f.thrust[:, 0], f.thrust[:, 1], f.thrust[:, 2]
     pbar = uniform_pressure(Wt, b, L)
     limit = friction_drive_limit(tr.pretension, tr.drive_friction, tr.wrap_angle)
@@ -189,7 +218,7 @@ def _trapezoid_superposed(case: Case, i, t, w):
         z = bekker_sinkage(pmax, *soil_args, check=False)
         Fh = np.where(capped, limit, soil) * (1.0 - fi) - compaction_resistance(
             z, *soil_args, check=False)
-        if fixed:
+        if np.any(fixed):
             Fh = Fh - fixed
         dsoil = dps * Fs + dpe * Fe
         dpmax = np.where(ps >= pe, dps, dpe)
@@ -203,7 +232,7 @@ def _trapezoid_superposed(case: Case, i, t, w):
         return F[:1], ok[:1], ContactForces(*(q[:1] for q in (f.thrust, f.vertical,
                                                               f.resistance, f.moment)))
     F0 = parts(np.zeros_like(i))[0]
-    if alpha == 0.0:
+    if np.all(alpha == 0.0):
         return F0, np.ones(i.shape, dtype=bool), f
     memo = {}
 
@@ -218,7 +247,8 @@ def _trapezoid_superposed(case: Case, i, t, w):
         warnings.simplefilter("ignore", RuntimeWarning)
         try:
             F, converged, _ = newton(lambda F: cached(F)[0] - F, F0,
-                                     fprime=lambda F: cached(F)[1] - 1.0, tol=1e-10 * Wt,
+                                     fprime=lambda F: cached(F)[1] - 1.0,
+                                     tol=1e-10 * float(np.min(Wt)),
                                      maxiter=50, full_output=True)
         except RuntimeError:  # raised when no slip converged: all go to the bracketed solve
             return F0, np.zeros(i.shape, dtype=bool), f
@@ -227,63 +257,128 @@ def _trapezoid_superposed(case: Case, i, t, w):
     return F, ok, f
 
 
-def _trapezoid_bracketed(case: Case, i, t, w):
-    """Weight-transfer solve anywhere in the contact (partial-contact triangles too)."""
+def _trapezoid_bracketed(case: Case, i, t, w, strict=True):
+    """Weight-transfer solve anywhere in the contact (partial-contact triangles too).
+
+    Returns the drawbar pull per track at each slip.  With ``strict=False``
+    (many parameter sets, :func:`flat_points`) a point without a solution
+    does not raise: the pair ``(F, failed)`` comes back, ``F`` 0 where
+    ``failed``.
+    """
     v, tr = case.vehicle, case.track
     L, Wt = tr.contact_length, case.track_load
     x0 = 0.5 * L - v.cg_ahead
     alpha = v.drawbar_height / Wt  # metres of x_cp per newton of pull per track
+    every = np.arange(i.size)
 
-    def state(F, ii):
-        return _linear_state(case, ii, centre_of_pressure(L, v.cg_ahead, F, v.drawbar_height,
-                                                          Wt), t, w)
-
-    def G(F, ii):
-        return state(F, ii)["drawbar_pull"] - F
+    def G(F, ii, idx):  # the points idx of the case, at slips ii
+        c = _at(case, np.asarray(idx).astype(int))
+        cv, ct = c.vehicle, c.track
+        xcp = centre_of_pressure(ct.contact_length, cv.cg_ahead, F, cv.drawbar_height,
+                                 c.track_load)
+        return _linear_state(c, ii, xcp, t, w)["drawbar_pull"] - F
 
     # only reached with weight transfer (h > 0): without it the superposed
     # solve holds at every slip
-    F0 = state(np.zeros_like(i), i)["drawbar_pull"]
+    F0 = G(np.zeros_like(i), i, every)
     # The centre of pressure must stay inside the contact: F in (Fmin, Fmax),
     # where G tends to -inf at both ends (the load concentrates on a point
     # and the compaction resistance diverges).  G(0) = F0: for F0 >= 0 the
     # root nearest the static state lies in [0, Fmax); for F0 < 0 in
     # (Fmin, 0], bracketed by doubling from F0 until G > 0.
     edge = 1e-6 * L
-    Fmin, Fmax = (edge - x0) / alpha, (L - edge - x0) / alpha
+    Fmin = np.broadcast_to((edge - x0) / alpha, i.shape)
+    Fmax = np.broadcast_to((L - edge - x0) / alpha, i.shape)
     lo, hi = np.where(F0 >= 0, 0.0, Fmin), np.where(F0 >= 0, Fmax, 0.0)
     pos = np.flatnonzero(F0 >= 0)
     if pos.size:  # the root is usually close to F0: try to narrow [0, Fmax) to [0, F0]
-        Fp = np.minimum(F0[pos], 0.5 * Fmax)
-        narrow = G(Fp, i[pos]) <= 0
+        Fp = np.minimum(F0[pos], 0.5 * Fmax[pos])
+        narrow = G(Fp, i[pos], pos) <= 0
         hi[pos[narrow]] = Fp[narrow]
         lo[pos[~narrow]] = Fp[~narrow]
     neg = np.flatnonzero(F0 < 0)
-    trial = np.maximum(F0[neg], 0.5 * Fmin)
+    trial = np.maximum(F0[neg], 0.5 * Fmin[neg])
     found = np.zeros(neg.size, dtype=bool)
     for _ in range(60):
         todo = ~found
         if not np.any(todo):
             break
-        g = G(trial[todo], i[neg[todo]])
+        g = G(trial[todo], i[neg[todo]], neg[todo])
         hit = g >= 0
         idx = np.flatnonzero(todo)
         lo[neg[idx[hit]]] = trial[idx[hit]]
         found[idx[hit]] = True
-        trial[idx[~hit]] = np.maximum(2.0 * trial[idx[~hit]], Fmin + 0.5 * (
-            trial[idx[~hit]] - Fmin))
+        low = Fmin[neg[idx[~hit]]]
+        trial[idx[~hit]] = np.maximum(2.0 * trial[idx[~hit]], low + 0.5 * (
+            trial[idx[~hit]] - low))
+    failed = np.zeros(i.shape, dtype=bool)
     if not np.all(found):
-        bad = float(i[neg[~found][0]])
-        raise SolverError(
-            f"trapezoidal model: no weight-transfer equilibrium at slip = {bad:.6g}: the "
-            f"centre of pressure would leave the contact (drawbar_height = "
-            f"{v.drawbar_height:g} m, cg_ahead = {v.cg_ahead:g} m)")
-    res = elementwise.find_root(G, (lo, hi), args=(i,),
-                                tolerances={"xatol": 1e-9, "xrtol": 4e-16})
-    if np.any(~res.success):
-        raise SolverError(f"trapezoidal model: weight-transfer solve failed at slip = "
-                          f"{float(i[~res.success][0]):.6g}")
-    return res.x
+        if strict:
+            bad = float(i[neg[~found][0]])
+            raise SolverError(
+                f"trapezoidal model: no weight-transfer equilibrium at slip = {bad:.6g}: the "
+                f"centre of pressure would leave the contact (drawbar_height = "
+                f"{v.drawbar_height:g} m, cg_ahead = {v.cg_ahead:g} m)")
+        failed[neg[~found]] = True
+    go = np.flatnonzero(~failed)
+    F = np.zeros(i.shape)
+    if go.size:
+        res = elementwise.find_root(G, (lo[go], hi[go]), args=(i[go], go),
+                                    tolerances={"xatol": 1e-9, "xrtol": 4e-16})
+        if strict and np.any(~res.success):
+            raise SolverError(f"trapezoidal model: weight-transfer solve failed at slip = "
+                              f"{float(i[go][~res.success][0]):.6g}")
+        F[go] = np.where(res.success, res.x, 0.0)
+        failed[go] = ~res.success
+    return F if strict else (F, failed)
+
+
+def _trapezoid_state(case: Case, i, t, w, strict=True):
+    """The trapezoidal model's per-track results at the slips ``i`` (1-d), and failures.
+
+    Returns ``(out, failed)``: ``failed`` marks the points without a
+    weight-transfer solution (only with ``strict=False``; else they raise).
+    """
+    v, tr = case.vehicle, case.track
+    F, ok, basis = _trapezoid_superposed(case, i, t, w)
+    failed = np.zeros(i.shape, dtype=bool)
+    if not np.all(ok):
+        F = F.copy()
+        sub = _at(case, ~ok)
+        if strict:
+            F[~ok] = _trapezoid_bracketed(sub, i[~ok], t, w)
+        else:
+            F[~ok], failed[~ok] = _trapezoid_bracketed(sub, i[~ok], t, w, strict=False)
+    xcp = centre_of_pressure(tr.contact_length, v.cg_ahead, F, v.drawbar_height,
+                             case.track_load)
+    out = _linear_state(case, i, xcp, t, w, basis)
+    out["weight_transfer_residual"] = out["drawbar_pull"] - F
+    return out, failed
+
+
+def flat_points(case: Case, model: str, slip, t, w):
+    """The uniform or trapezoidal model at points whose case values may be arrays.
+
+    ``case`` may hold, for some keys, arrays of the shape of ``slip`` (one
+    value per point: a batch of parameter sets, each at its slips, flattened);
+    the nodes ``t, w`` are shared (:func:`flat_nodes` of every point's L/K,
+    so the points are grouped by grading level).  Nothing is checked here:
+    the caller has checked each set's case and its load bearing
+    (:func:`~trackcalc.models.validity.check_load_bearing`).
+
+    Returns
+    -------
+    out : dict of ndarray
+        the per-track results of :func:`uniform_track` or
+        :func:`trapezoidal_track`, of the shape of ``slip``
+    failed : ndarray of bool
+        the points where the weight transfer has no solution [-]
+    """
+    i = np.asarray(slip, dtype=float)
+    if model == "uniform":
+        xcp = np.broadcast_to(0.5 * np.asarray(case.track.contact_length, dtype=float), i.shape)
+        return _linear_state(case, i, xcp, t, w), np.zeros(i.shape, dtype=bool)
+    return _trapezoid_state(case, i, t, w, strict=False)
 
 
 def trapezoidal_track(case: Case, slip):
@@ -327,16 +422,8 @@ def trapezoidal_track(case: Case, slip):
     shape = i.shape
     i = np.atleast_1d(i).ravel()
     check_load_bearing(case)
-    v, tr = case.vehicle, case.track
-    L, Wt = tr.contact_length, case.track_load
     t, w = flat_nodes(case)
-    F, ok, basis = _trapezoid_superposed(case, i, t, w)
-    if not np.all(ok):
-        F = F.copy()
-        F[~ok] = _trapezoid_bracketed(case, i[~ok], t, w)
-    xcp = centre_of_pressure(L, v.cg_ahead, F, v.drawbar_height, Wt)
-    out = _linear_state(case, i, xcp, t, w, basis)
-    out["weight_transfer_residual"] = out["drawbar_pull"] - F
+    out, _ = _trapezoid_state(case, i, t, w)
     check_sinkage(case, "trapezoidal", i, out["max_sinkage"])
     return {k: np.reshape(val, shape) for k, val in out.items()}
 

@@ -103,7 +103,9 @@ def internal_terms(case: Case) -> tuple[float, float]:
     if tr.internal_resistance_rule == "wong":
         if v.speed is None:
             raise InputError("[track] internal_resistance_rule = 'wong' needs [vehicle] speed")
-        return 0.0, float(wong_running_gear_resistance(v.weight, v.speed)) / v.tracks
+        fixed = wong_running_gear_resistance(v.weight, v.speed) / v.tracks
+        # a float for one case; an array where the weight or speed is one per point
+        return 0.0, float(fixed) if np.ndim(fixed) == 0 else fixed
     return tr.internal_loss, 0.0
 
 
