@@ -17,14 +17,18 @@ same as the serial run's, bit for bit, whatever the executor.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..core.errors import InputError, SolverError
+from ..equations.contact import graded_nodes, grading_levels
 from .case import Case
+from .flat import flat_points
 from .results import check_slip
 from .sweep import MODELS, result_columns, solve_model
+from .validity import carries_load, check_load_bearing
 
 __all__ = ["BatchResult", "batch_sweep", "case_keys", "NUMERIC_COLUMNS"]
 
@@ -76,8 +80,30 @@ def case_keys(names):
     return out
 
 
+#: Sets solved together by the vectorised flat models (about 15,000 points at 61 slips).
+FLAT_CHUNK = 256
+
+
+def _variant(case: Case, keys, row):
+    return case.replace(**dict(zip(keys, (float(v) for v in row), strict=True)))
+
+
+def _store(columns, cols, rows, n, m):
+    """Put a set's (or a block of sets') numeric columns into the ``(n, m)`` arrays."""
+    for name, v in cols.items():
+        v = np.asarray(v)
+        if v.dtype == bool or name not in columns and not np.issubdtype(v.dtype, np.number):
+            continue
+        if name not in columns:
+            columns[name] = np.full((n, m), np.nan)
+        columns[name][rows] = v
+
+
 def _solve_sets(case: Case, model: str, names, values, slip, sinkage):
-    """The serial loop over sets: a case per set, the model solved at every slip."""
+    """The serial loop over sets: a case per set, the model solved at every slip.
+
+    This is the reference: every other path gives its results to round-off.
+    """
     keys = case_keys(names)
     n, m = values.shape[0], slip.size
     columns: dict = {}
@@ -85,21 +111,136 @@ def _solve_sets(case: Case, model: str, names, values, slip, sinkage):
     errors = {}
     for k in range(n):
         try:
-            variant = case.replace(**dict(zip(keys, (float(v) for v in values[k]),
-                                              strict=True)))
+            variant = _variant(case, keys, values[k])
             cols = result_columns(variant, solve_model(variant, model, slip, sinkage), slip)
         except (InputError, SolverError) as exc:
             errors[k] = str(exc)
             continue
-        for name, v in cols.items():
-            v = np.asarray(v)
-            if v.dtype == bool or name not in columns and not np.issubdtype(v.dtype, np.number):
-                continue
-            if name not in columns:
-                columns[name] = np.full((n, m), np.nan)
-            columns[name][k] = v
+        _store(columns, cols, k, n, m)
         ok[k] = True
     return columns, ok, errors
+
+
+def _stacked(case: Case, variants, fields, m):
+    """One case whose varied values are arrays, one value per (set, slip) point."""
+    changes = {}
+    for table, keys in fields.items():
+        changes[table] = dataclasses.replace(getattr(case, table), **{
+            key: np.repeat(np.array([getattr(getattr(v, table), key) for v in variants]), m)
+            for key in keys})
+    return dataclasses.replace(case, **changes)
+
+
+def _solve_flat(case: Case, model: str, names, values, slip, sinkage):
+    """The uniform and trapezoidal models for many sets at once, vectorised over sets.
+
+    Each set is checked as the serial loop checks it (:meth:`Case.replace`,
+    :func:`~trackcalc.models.validity.check_load_bearing`, same messages);
+    the sets that pass are grouped by the grading level of their nodes
+    (which depends on L/K) and solved in blocks of :data:`FLAT_CHUNK` sets
+    by :func:`~trackcalc.models.flat.flat_points`, every (set, slip) point
+    at once.  A set with a point the block cannot solve, or that sinks
+    deeper than the wheel radius, is solved again by the serial loop, which
+    gives its error message (or its result).
+    """
+    keys = case_keys(names)
+    n, m = values.shape[0], slip.size
+    columns: dict = {}
+    ok = np.zeros(n, dtype=bool)
+    errors = {}
+    fields: dict = {}
+    for name in names:
+        table, _, key = name.partition(".")
+        fields.setdefault(table, []).append(key)
+    fields = {t: [k for k in ks if k in vars(getattr(case, t))] for t, ks in fields.items()
+              if t in ("soil", "vehicle", "track")}
+    variants = {}
+    for k in range(n):
+        try:
+            variants[k] = _variant(case, keys, values[k])
+        except InputError as exc:
+            errors[k] = str(exc)
+    built = np.array(sorted(variants), dtype=int)
+    if built.size:  # the load bearing of every set at once; the refused ones say why
+        carried = np.broadcast_to(carries_load(_stacked(case, [variants[k] for k in built],
+                                                        fields, 1)), built.shape)
+        for k in built[~carried]:
+            try:
+                check_load_bearing(variants[k])
+            except InputError as exc:
+                errors[int(k)] = str(exc)
+                del variants[int(k)]
+    members = np.array(sorted(variants), dtype=int)
+    ratio = np.array([variants[k].track.contact_length / variants[k].soil.K for k in members])
+    # blocks of FLAT_CHUNK consecutive sets, then one group per grading level in each:
+    # the same groups however an executor cuts the batch into chunks (bit for bit)
+    groups: dict = {}
+    for k, level in zip(members.tolist(), _grading_levels(ratio), strict=True):
+        groups.setdefault((k // FLAT_CHUNK, level), []).append(k)
+    nodes: dict = {}
+    redo = []
+    for (_, level), block in sorted(groups.items()):
+        if level not in nodes:
+            nodes[level] = graded_nodes(level)
+        t, w = nodes[level]
+        group = [variants[k] for k in block]
+        stack = _stacked(case, group, fields, m)
+        ip = np.tile(slip, len(block))
+        try:
+            out, failed = flat_points(stack, model, ip, t, w)
+        except (InputError, SolverError):
+            redo.extend(block)
+            continue
+        r = np.asarray(stack.track.wheel_radius)
+        bad = (failed | ~(out["max_sinkage"] < r)).reshape(len(block), m).any(axis=1)
+        cols = result_columns(stack, out, ip)
+        rows = np.array(block)
+        good = ~bad
+        _store(columns, {c: np.asarray(v).reshape(len(block), m)[good]
+                         for c, v in cols.items()}, rows[good], n, m)
+        ok[rows[good]] = True
+        redo.extend(rows[bad].tolist())
+    for k in sorted(redo):  # the serial loop says why (or solves it after all)
+        cols, ok_k, err_k = _solve_sets(case, model, names, values[k:k + 1], slip, sinkage)
+        if err_k:
+            errors[k] = err_k[0]
+            continue
+        _store(columns, {c: v[0] for c, v in cols.items()}, k, n, m)
+        ok[k] = True
+    return columns, ok, dict(sorted(errors.items()))
+
+
+def _grading_levels(ratio):
+    """:func:`~trackcalc.equations.contact.grading_levels` of each L/K in ``ratio``.
+
+    The levels rise with L/K: the function is called at the ends of ever
+    smaller runs of the sorted ratios until a run has one level, a few
+    dozen calls for thousands of sets.
+    """
+    out = np.zeros(ratio.size, dtype=int)
+    if not ratio.size:
+        return out.tolist()
+    order = np.argsort(ratio, kind="stable")
+    r = ratio[order]
+    todo = [(0, r.size - 1, grading_levels(r[0]), grading_levels(r[-1]))]
+    while todo:
+        a, b, la, lb = todo.pop()
+        if la == lb:
+            out[order[a:b + 1]] = la
+        elif b - a <= 1:
+            out[order[a]], out[order[b]] = la, lb
+        else:
+            mid = (a + b) // 2
+            lm = grading_levels(r[mid])
+            todo += [(a, mid, la, lm), (mid, b, lm, lb)]
+    return out.tolist()
+
+
+def _solve_chunk(case: Case, model: str, names, values, slip, sinkage):
+    """One chunk of sets: vectorised over sets for the flat models, else the serial loop."""
+    if model in ("uniform", "trapezoidal"):
+        return _solve_flat(case, model, names, values, slip, sinkage)
+    return _solve_sets(case, model, names, values, slip, sinkage)
 
 
 def batch_sweep(case: Case, model: str, names, values, slip, *, sinkage=None, executor=None,
@@ -148,13 +289,15 @@ def batch_sweep(case: Case, model: str, names, values, slip, *, sinkage=None, ex
     i = np.atleast_1d(check_slip(slip)).ravel()
     n = values.shape[0]
     if executor is None or n == 0:
-        columns, ok, errors = _solve_sets(case, model, names, values, i, sinkage)
+        columns, ok, errors = _solve_chunk(case, model, names, values, i, sinkage)
     else:
         if chunk_size is None:
             workers = getattr(executor, "_max_workers", None) or 2
             chunk_size = max(1, -(-n // (4 * workers)))
+        if model in ("uniform", "trapezoidal"):  # whole blocks: the serial run's groups
+            chunk_size = -(-int(chunk_size) // FLAT_CHUNK) * FLAT_CHUNK
         starts = list(range(0, n, int(chunk_size)))
-        parts = list(executor.map(_solve_sets, *zip(*[
+        parts = list(executor.map(_solve_chunk, *zip(*[
             (case, model, names, values[s:s + chunk_size], i, sinkage) for s in starts],
             strict=True)))
         columns, ok, errors = {}, np.zeros(n, dtype=bool), {}

@@ -112,10 +112,15 @@ def linear_nodes(case: Case, xcp, t, w):
     """
     tr = case.track
     lc = linear_contact(case.track_load, tr.width, tr.contact_length, xcp)
+    return (lc, *_line_nodes(lc, t, w))
+
+
+def _line_nodes(lc, t, w):
+    """Arc length, weights and pressure at the nodes of the loaded part ``lc``."""
     c = lc.length[..., None]
     # the straight line in the loaded part's own coordinate t = x/c (length 1)
     p = trapezoid_pressure(t, lc.p_start[..., None], lc.p_end[..., None], 1.0)
-    return lc, c * t, c * w, p
+    return c * t, c * w, p
 
 
 def _linear_state(case: Case, slip, xcp, t, w, basis=None):
@@ -127,25 +132,26 @@ def _linear_state(case: Case, slip, xcp, t, w, basis=None):
     integrating again.
     """
     s, tr, sh = case.soil, case.track, case.shear_law
-    lc, arc, wl, p = linear_nodes(case, xcp, t, w)
     if basis is None:
+        lc, arc, wl, p = linear_nodes(case, xcp, t, w)
         forces = integrate_contact_stresses(arc, arc, 0.0, wl, p, slip[..., None],
                                             _node_axis(sh.cohesion), _node_axis(sh.angle),
                                             _node_axis(s.K), _node_axis(tr.width))
     else:
+        lc = linear_contact(case.track_load, tr.width, tr.contact_length, xcp)
         full = lc.length >= tr.contact_length * (1 - 1e-12)
         ps, pe = lc.p_start[:, None], lc.p_end[:, None]
         parts = []
         for q in (basis.thrust, basis.vertical, basis.resistance, basis.moment):
             q = np.broadcast_to(q, (len(ps), 3))  # a slip-independent term has no slip axis
             parts.append(q[:, 0] + ps[:, 0] * q[:, 1] + pe[:, 0] * q[:, 2])
-        if not np.all(full):
+        if not np.all(full):  # the nodes of the partial contacts only
+            arc, wl, p = _line_nodes(type(lc)(*(q[~full] for q in lc)), t, w)
             sub = _at(case, ~full)
             ss, sl = sub.soil, sub.shear_law
-            rest = integrate_contact_stresses(arc[~full], arc[~full], 0.0, wl[~full], p[~full],
-                                              slip[~full, None], _node_axis(sl.cohesion),
-                                              _node_axis(sl.angle), _node_axis(ss.K),
-                                              _node_axis(sub.track.width))
+            rest = integrate_contact_stresses(arc, arc, 0.0, wl, p, slip[~full, None],
+                                              _node_axis(sl.cohesion), _node_axis(sl.angle),
+                                              _node_axis(ss.K), _node_axis(sub.track.width))
             for q, r in zip(parts, (rest.thrust, rest.vertical, rest.resistance, rest.moment),
                             strict=True):
                 q[~full] = r

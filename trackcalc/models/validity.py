@@ -31,7 +31,8 @@ from ..equations.pressure import uniform_pressure
 from ..equations.soil import bekker_modulus, bekker_sinkage
 from .case import Case
 
-__all__ = ["MIN_SINKAGE", "static_sinkage", "check_load_bearing", "check_sinkage"]
+__all__ = ["MIN_SINKAGE", "static_sinkage", "check_load_bearing", "check_sinkage",
+           "carries_load"]
 
 #: Smallest static sinkage of a case that the models compute [m].
 MIN_SINKAGE = 1e-6
@@ -49,10 +50,25 @@ def static_sinkage(case: Case) -> float:
     >>> round(static_sinkage(default_case()), 6)
     0.002041
     """
+    return float(_static_sinkage(case))
+
+
+def _static_sinkage(case: Case):
     s, tr = case.soil, case.track
     with np.errstate(over="ignore", under="ignore", divide="ignore", invalid="ignore"):
         p = uniform_pressure(case.track_load, tr.width, tr.contact_length)
-        return float(bekker_sinkage(p, s.k_c, s.k_phi, s.n, tr.width, check=False))
+        return bekker_sinkage(p, s.k_c, s.k_phi, s.n, tr.width, check=False)
+
+
+def carries_load(case: Case):
+    """Whether :func:`check_load_bearing` accepts the case, for cases whose values are arrays.
+
+    A case may hold arrays for some values (one per parameter set); the
+    result is then an array of bool [-]: the sets to pass on to the models.
+    The refused ones get their message from :func:`check_load_bearing`.
+    """
+    z0 = _static_sinkage(case)
+    return (z0 < case.track.wheel_radius) & (z0 >= MIN_SINKAGE)
 
 
 def _soil_text(case: Case) -> str:
@@ -97,7 +113,7 @@ def check_load_bearing(case: Case) -> float:
     trackcalc.core.errors.InputError: the soil is too soft for the load: ...
     """
     z0 = static_sinkage(case)
-    r = case.track.wheel_radius
+    r = case.track.wheel_radius  # carries_load: the same two tests, for arrays
     if not z0 < r:  # also NaN and inf
         s = case.soil
         hint = ""
