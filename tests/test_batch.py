@@ -139,12 +139,12 @@ def assert_identical(a, b):
 
 def test_process_pool_gives_the_serial_results_bit_for_bit():
     case = default_case()
-    values = random_sets(300, seed=7)
+    values = random_sets(150, seed=7)
     wheeled = random_sets(3, seed=3)[:, :3]
     wheeled[:, 0] = [0.02, 0.03, -0.01]  # one refused by Case.replace
     with ProcessPoolExecutor(max_workers=2,
                              mp_context=multiprocessing.get_context("spawn")) as pool:
-        for chunk in (None, 100):  # rounded up to whole blocks of sets
+        for chunk in (None, 50):  # rounded up to whole blocks of sets (128)
             par = batch_sweep(case, "trapezoidal", NAMES, values, SLIP, executor=pool,
                               chunk_size=chunk)
             assert_identical(par, batch_sweep(case, "trapezoidal", NAMES, values, SLIP))
@@ -167,7 +167,7 @@ def test_dask_cluster_gives_the_serial_results_bit_for_bit():
     from distributed import Client, LocalCluster
 
     case = default_case()
-    values = random_sets(300, seed=11)
+    values = random_sets(150, seed=11)
     serial = batch_sweep(case, "trapezoidal", NAMES, values, SLIP)
     serial_rigid = batch_sweep(case, "rigid", NAMES[:1], [[0.02], [0.03]], SLIP[:3])
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",

@@ -9,6 +9,11 @@ without a DataFrame per set.  A set the model refuses (a soil that cannot
 carry the track, a vehicle that would tip) is not an error of the batch: its
 row is NaN, ``ok[k]`` is False and its message is kept.
 
+The uniform and trapezoidal models are vectorised over sets: blocks of
+sets are solved at every (set, slip) point at once, the case values of the
+block as arrays (:func:`~trackcalc.models.flat.flat_points`).  The rigid and
+flexible models solve one set after another.
+
 The sets may be spread over a :class:`concurrent.futures.Executor` (a local
 process pool, a dask.distributed client's executor): the batch is cut into
 chunks of sets, each solved where the executor runs it; the results are the
@@ -80,8 +85,8 @@ def case_keys(names):
     return out
 
 
-#: Sets solved together by the vectorised flat models (about 15,000 points at 61 slips).
-FLAT_CHUNK = 256
+#: Sets solved together by the vectorised flat models (about 8,000 points at 61 slips).
+FLAT_CHUNK = 128
 
 
 def _variant(case: Case, keys, row):
@@ -265,7 +270,19 @@ def batch_sweep(case: Case, model: str, names, values, slip, *, sinkage=None, ex
         where to solve the chunks of sets; default here, serially
     chunk_size : int, optional
         sets per chunk given to the executor; default N split evenly over
-        about 4 chunks per worker [-]
+        about 4 chunks per worker; for the uniform and trapezoidal models
+        rounded up to a multiple of :data:`FLAT_CHUNK`, so that the chunks
+        hold the serial run's blocks of sets [-]
+
+    Notes
+    -----
+    The uniform and trapezoidal models are solved for blocks of
+    :data:`FLAT_CHUNK` sets at once, every (set, slip) point in one
+    vectorised solve (:func:`_solve_flat`); their results agree with the
+    serial loop over sets (:func:`_solve_sets`: :meth:`Case.replace` and the
+    model, set by set) to 1e-9 relative (``tests/test_batch.py``).  The
+    rigid and flexible models run the serial loop, in parallel over the
+    executor's workers.
 
     Returns
     -------
