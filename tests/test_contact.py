@@ -487,3 +487,28 @@ def test_rule_construction_rejects_meaningless_levels():
         grading_levels(float("nan"))
     with pytest.raises(InputError, match="length / K"):
         grading_levels(-3.0)
+
+
+def test_contractions_equal_the_node_by_node_sums():
+    # contract=True (the batched flat models) adds the node sums in another order:
+    # equal to round-off, in every shape the flat models use
+    arc, x, wl = flat(L, 8)
+    t = x / L
+    slips = np.array([0.0, 0.05, 0.3, 1.0])
+    cases = [
+        dict(pressure=W / (B * L), slip=slips[:, None], c_a=C_A, delta=DELTA, K=0.025, width=B),
+        dict(pressure=np.stack([np.zeros_like(t), 1 - t, t]), slip=slips[:, None, None],
+             c_a=np.array([C_A, 0.0, 0.0])[:, None], delta=DELTA, K=0.025, width=B),
+        # per-point parameters: (points, 1) against nodes
+        dict(pressure=np.full((4, x.size), 2e4), slip=slips[:, None],
+             c_a=np.array([0.0, 1e3, 2e3, 4e3])[:, None], delta=np.array([10.0, 20, 30, 40])[
+                 :, None], K=np.array([0.001, 0.01, 0.02, 0.05])[:, None],
+             width=np.array([0.2, 0.3, 0.4, 0.5])[:, None]),
+    ]
+    for kw in cases:
+        slow = integrate_contact_stresses(arc, x, 0.0, wl, **kw)
+        fast = integrate_contact_stresses(arc, x, 0.0, wl, contract=True, **kw)
+        for a, b in zip(fast.__dict__.values(), slow.__dict__.values(), strict=True):
+            a, b = np.broadcast_arrays(a, b)
+            assert a.shape == np.shape(fast.thrust) or a.shape == b.shape
+            np.testing.assert_allclose(a, b, rtol=32 * EPS, atol=32 * EPS * np.max(np.abs(b)))

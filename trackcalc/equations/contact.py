@@ -269,8 +269,12 @@ def shear_displacement(arc_length, horizontal_distance, slip):
     """
     i = check_range("slip", slip, 0, 1)
     x = np.asarray(horizontal_distance, dtype=float)
-    # (l - x) + i x keeps full relative precision at small slip on a flat track
-    return np.maximum((np.asarray(arc_length, dtype=float) - x) + i * x, 0.0)
+    if arc_length is horizontal_distance:  # a flat track, l = x: j = i x exactly
+        j = i * x
+    else:
+        # (l - x) + i x keeps full relative precision at small slip on a flat track
+        j = (np.asarray(arc_length, dtype=float) - x) + i * x
+    return np.maximum(j, 0.0, out=j if j.shape else None)
 
 
 @dataclass(frozen=True)
@@ -318,7 +322,8 @@ def _node_sum(*factors):
 
 
 def integrate_contact_stresses(arc_length, horizontal_distance, slope, weights, pressure,
-                               slip, c_a, delta, K, width, pressure_weights=None):
+                               slip, c_a, delta, K, width, pressure_weights=None,
+                               contract=False):
     r"""Integrate normal and frictional stress over a contact profile.
 
     The node axis is the last one; every argument broadcasts against the
@@ -326,8 +331,8 @@ def integrate_contact_stresses(arc_length, horizontal_distance, slope, weights, 
     ``(m, 1)`` against nodes of shape ``(n,)`` or ``(m, n)``).  The soil
     and track parameters (``c_a``, ``delta``, ``K``, ``width``) may be
     arrays too, shaped like ``slip`` (a trailing node axis of length 1), so
-    that one call integrates many parameter sets.  On a level contact
-    (``slope`` 0) the sums over the nodes are contractions
+    that one call integrates many parameter sets.  With ``contract`` on a
+    level contact the sums over the nodes are contractions
     (``numpy.einsum``): a pressure basis of shape
     ``(k, n)`` against slips ``(m, 1, 1)`` costs the ``(m, 1, n)`` shear
     factor and ``m k n`` multiply-adds, not ``(m, k, n)`` temporaries.
@@ -358,6 +363,11 @@ def integrate_contact_stresses(arc_length, horizontal_distance, slope, weights, 
         weights for the terms proportional to the pressure, where the
         pressure is singular at an end of contact (:func:`graded_rule`);
         default ``weights`` [m]
+    contract : bool, default False
+        on a level contact (``slope`` 0), sum over the nodes by contractions
+        (``numpy.einsum``) without forming the node-by-node products: much
+        faster for many parameter sets at once, equal to the node-by-node
+        sums to round-off (added in another order) [-]
 
     Returns
     -------
@@ -399,9 +409,13 @@ def integrate_contact_stresses(arc_length, horizontal_distance, slope, weights, 
     w = np.asarray(weights, dtype=float)
     wp = w if pressure_weights is None else np.asarray(pressure_weights, dtype=float)
     x = np.asarray(horizontal_distance, dtype=float)
-    j = shear_displacement(arc_length, x, slip)
-    shear = -np.expm1(-j / K)
-    if theta.ndim == 0 and float(theta) == 0.0:
+    j = shear_displacement(arc_length if arc_length is not horizontal_distance else x, x, slip)
+    if contract and theta.ndim == 0 and float(theta) == 0.0:
+        # 1 - exp(-j/K) in place: (-j)/K is j/(-K) exactly
+        shear = np.divide(j, -K, out=j if j.shape == np.broadcast_shapes(j.shape, K.shape)
+                          else None)
+        np.expm1(shear, out=shear)
+        np.negative(shear, out=shear)
         # a level contact (the flat models, many parameter sets at once): the
         # sums as contractions, without (sets, basis, nodes) temporaries
         thrust = _node_sum(b, c_a, w, shear) + _node_sum(b, tan_d, wp, p, shear)
@@ -414,10 +428,12 @@ def integrate_contact_stresses(arc_length, horizontal_distance, slope, weights, 
         vertical = np.array(np.broadcast_to(vertical, shape))
         moment = np.array(np.broadcast_to(moment, np.broadcast_shapes(shape, np.shape(moment))))
     else:
+        shear = -np.expm1(-j / K)
         cos_t, sin_t = np.cos(theta), np.sin(theta)
         # tau = (c_a + p tan(delta)) (1 - exp(-j/K)), split into its adhesion part
         # (smooth) and its pressure part (integrated with the pressure weights)
         ta, tp = w * c_a * shear, wp * p * tan_d * shear
+        b = b[..., 0] if b.ndim else b  # an array width has a node axis of length 1
         thrust = b * np.sum((ta + tp) * cos_t, axis=-1)
         dv = wp * p * cos_t + (ta + tp) * sin_t
         vertical = b * np.sum(dv, axis=-1)

@@ -46,10 +46,24 @@ def _node_axis(value, k=1):
     """A case value with ``k`` trailing axes of length 1, to meet the node axis.
 
     A case whose values are per-point arrays (:func:`flat_points`) meets the
-    integrator's nodes this way; a scalar becomes an array of shape ``(1,) * k``.
+    integrator's nodes this way; a scalar stays as it is.
     """
+    if np.ndim(value) == 0:
+        return value
     v = np.asarray(value, dtype=float)
     return v.reshape(v.shape + (1,) * k)
+
+
+def _stacked(case: Case) -> bool:
+    """Whether some of the case's values are per-point arrays (:func:`flat_points`).
+
+    Such a case is integrated with contractions (``contract=True`` of the
+    integrator: equal to round-off, much faster for many points); a plain
+    case node by node, as it always was, bit for bit.
+    """
+    return any(isinstance(v, np.ndarray) and v.ndim for table in (case.soil, case.vehicle,
+                                                                  case.track)
+               for v in vars(table).values())
 
 
 def _at(case: Case, idx):
@@ -136,7 +150,8 @@ def _linear_state(case: Case, slip, xcp, t, w, basis=None):
         lc, arc, wl, p = linear_nodes(case, xcp, t, w)
         forces = integrate_contact_stresses(arc, arc, 0.0, wl, p, slip[..., None],
                                             _node_axis(sh.cohesion), _node_axis(sh.angle),
-                                            _node_axis(s.K), _node_axis(tr.width))
+                                            _node_axis(s.K), _node_axis(tr.width),
+                                            contract=_stacked(case))
     else:
         lc = linear_contact(case.track_load, tr.width, tr.contact_length, xcp)
         full = lc.length >= tr.contact_length * (1 - 1e-12)
@@ -151,7 +166,8 @@ def _linear_state(case: Case, slip, xcp, t, w, basis=None):
             ss, sl = sub.soil, sub.shear_law
             rest = integrate_contact_stresses(arc, arc, 0.0, wl, p, slip[~full, None],
                                               _node_axis(sl.cohesion), _node_axis(sl.angle),
-                                              _node_axis(ss.K), _node_axis(sub.track.width))
+                                              _node_axis(ss.K), _node_axis(sub.track.width),
+                                              contract=_stacked(case))
             for q, r in zip(parts, (rest.thrust, rest.vertical, rest.resistance, rest.moment),
                             strict=True):
                 q[~full] = r
@@ -200,7 +216,7 @@ def _trapezoid_superposed(case: Case, i, t, w):
     adhesion = np.stack([c, np.zeros_like(c), np.zeros_like(c)], axis=-1)[..., None]
     f = integrate_contact_stresses(x, x, 0.0, _node_axis(L, 2) * w, basis, i[:, None, None],
                                    adhesion, _node_axis(sh.angle, 2), _node_axis(s.K, 2),
-                                   _node_axis(b, 2))
+                                   _node_axis(b, 2), contract=_stacked(case))
     Fc, Fs, Fe = f.thrust[:, 0], f.thrust[:, 1], f.thrust[:, 2]
     pbar = uniform_pressure(Wt, b, L)
     limit = friction_drive_limit(tr.pretension, tr.drive_friction, tr.wrap_angle)
