@@ -263,7 +263,8 @@ class Case:
                                      f"{', '.join(known)}")
             values = {key: known[key].convert(v, f"[{table}] {key}", n=n)
                       for key, v in tables[table].items()}
-            new[table] = dataclasses.replace(getattr(self, table), **values)
+            new[table] = dataclasses.replace(getattr(self, table), **values) if values \
+                else getattr(self, table)  # a table without changes is kept as it is
         run = self.run
         if tables["run"]:
             unknown = sorted(set(tables["run"]) - {"models", "slip"})
