@@ -66,6 +66,8 @@ def direct(case, name, value, slip, result):
 # --- one at a time ---------------------------------------------------------------------------
 
 def test_oat_swings_equal_direct_evaluations_exactly(case):
+    """To round-off (1e-13 relative): batch_sweep solves the flat models vectorised over
+    the sets, whose node sums are contractions, so the last bit may differ from sweep's."""
     c = with_uncertainty(case, {"soil.c_a": 150.0, "soil.K": 0.004, "soil.delta": 0.5})
     slips = [0.1, 0.3]
     oat = one_at_a_time(c, "uniform", slips)
@@ -74,9 +76,11 @@ def test_oat_swings_equal_direct_evaluations_exactly(case):
         m = slips.index(r.slip)
         lo = direct(c, r.name, r.low_value, slips, "drawbar_pull_N")[m]
         hi = direct(c, r.name, r.high_value, slips, "drawbar_pull_N")[m]
-        assert r.low_result == lo and r.high_result == hi  # the same computation, bit for bit
-        assert r.swing == abs(hi - lo)
-        assert r.base_result == trackcalc.sweep(c, "uniform", slips)["drawbar_pull_N"][m]
+        assert r.low_result == pytest.approx(lo, rel=1e-13)
+        assert r.high_result == pytest.approx(hi, rel=1e-13)
+        assert r.swing == pytest.approx(abs(hi - lo), rel=1e-9)
+        assert r.base_result == pytest.approx(
+            trackcalc.sweep(c, "uniform", slips)["drawbar_pull_N"][m], rel=1e-13)
         assert r.source == "case sd"
 
 

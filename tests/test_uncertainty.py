@@ -54,7 +54,8 @@ def test_delta_method_is_the_closed_form_gradient():
     expected = 2 * tr.width * tr.contact_length * g * (1 - tr.internal_loss) * 200.0
     np.testing.assert_allclose(d["drawbar_pull_N_sd"], expected, rtol=1e-7)
     ref = sweep(case, "uniform", SLIPS)
-    np.testing.assert_array_equal(d["drawbar_pull_N_mean"], ref["drawbar_pull_N"])
+    # the batch's vectorised node sums may differ from sweep's in the last bit
+    np.testing.assert_allclose(d["drawbar_pull_N_mean"], ref["drawbar_pull_N"], rtol=1e-13)
 
 
 def test_bands_are_percentiles_of_the_sampled_curves():
