@@ -194,8 +194,54 @@ class Uncertainty:
         sd = np.asarray(self.sd, dtype=float)
         return np.asarray(self.correlation, dtype=float) * np.outer(sd, sd)
 
+    def sd_of(self, name: str) -> float:
+        """The standard deviation of one key, ``"table.key"``, SI (degrees for angles).
+
+        Raises
+        ------
+        KeyError
+            for a key without an uncertainty.
+        """
+        try:
+            return float(self.sd[self.names.index(name)])
+        except ValueError:
+            raise KeyError(f"{name} has no uncertainty") from None
+
+    def pairs(self) -> dict[str, float]:
+        """The correlations that are not zero, ``{"table.key, table.key": rho}``.
+
+        Each pair once, in the order of :attr:`names` (upper triangle): the
+        ``[correlation]`` table of a case file.
+
+        Examples
+        --------
+        >>> Uncertainty(("soil.c_a", "soil.delta", "soil.K"), (200.0, 0.3, 0.002),
+        ...             ((1.0, -0.9, 0.0), (-0.9, 1.0, 0.0), (0.0, 0.0, 1.0))).pairs()
+        {'soil.c_a, soil.delta': -0.9}
+        """
+        out = {}
+        for i, a in enumerate(self.names):
+            for j in range(i + 1, len(self.names)):
+                rho = float(self.correlation[i][j])
+                if rho != 0.0:
+                    out[f"{a}, {self.names[j]}"] = rho
+        return out
+
     def __bool__(self) -> bool:
         return bool(self.names)
+
+    def __eq__(self, other) -> bool:
+        """Equal names, standard deviations and correlations, exactly (a round trip's test)."""
+        if not isinstance(other, Uncertainty):
+            return NotImplemented
+        return (tuple(self.names) == tuple(other.names)
+                and np.array_equal(np.asarray(self.sd, dtype=float),
+                                   np.asarray(other.sd, dtype=float))
+                and np.array_equal(np.asarray(self.correlation, dtype=float),
+                                   np.asarray(other.correlation, dtype=float)))
+
+    def __hash__(self) -> int:
+        return hash((tuple(self.names), tuple(float(s) for s in self.sd)))
 
 
 @dataclass(frozen=True)
@@ -277,16 +323,38 @@ class Case:
         return Case(new["soil"], new["vehicle"], new["track"], run, self.origin, self.uncertainty)
 
     def to_dict(self) -> dict[str, dict[str, Any]]:
-        """The case as case-file tables, SI numbers (degrees for angles)."""
+        """The case as case-file tables, SI numbers (degrees for angles).
+
+        A value with an uncertainty is ``{"value": v, "sd": s}``, and the
+        correlations that are not zero make a ``"correlation"`` table
+        (``{"soil.c_a, soil.delta": rho}``), as a case file writes them
+        (docs/case-file.md, "Uncertain values"): :func:`trackcalc.parse_case`
+        of the result gives the same case back.
+
+        Examples
+        --------
+        >>> from trackcalc import default_case
+        >>> case = dataclasses.replace(default_case(), uncertainty=Uncertainty(
+        ...     ("soil.c_a", "soil.delta"), (200.0, 0.3), ((1.0, -0.9), (-0.9, 1.0))))
+        >>> d = case.to_dict()
+        >>> d["soil"]["c_a"], d["correlation"]
+        ({'value': 2690.0, 'sd': 200.0}, {'soil.c_a, soil.delta': -0.9})
+        """
         out = {}
+        unc = self.uncertainty or Uncertainty()
         for table in ("soil", "vehicle", "track"):
             d = dataclasses.asdict(getattr(self, table))
             out[table] = {k: v for k, v in d.items() if v is not None}
+            for k, v in out[table].items():
+                if f"{table}.{k}" in unc.names:
+                    out[table][k] = {"value": v, "sd": unc.sd_of(f"{table}.{k}")}
         out["run"] = {
             "models": list(self.run.models),
             "slip": {"start": self.run.slip_start, "stop": self.run.slip_stop,
                      "num": self.run.slip_num},
         }
+        if unc.pairs():
+            out["correlation"] = unc.pairs()
         return out
 
     def summary(self) -> str:
@@ -305,6 +373,8 @@ class Case:
         law (``shear = soil``), the internal-resistance rule
         (``internal_resistance_rule = wong``) and the speed are shown only where the
         case sets them: a default case reads as it did before they existed.
+        A value with an uncertainty (:attr:`uncertainty`) is shown with its
+        standard deviation, ``K = 25 ± 2 mm``; correlations are not shown.
 
         Returns
         -------
@@ -333,6 +403,10 @@ class Case:
           T_0 = 2.5 kN, μ = 0.5, θ_w = 180 deg, f_i = 0.03
           sinkage = equilibrium, β = auto, exit_rule = ratio, exit_ratio = 0.333333, C = 0.333333
           shear = soil, internal_resistance_rule = wong
+        >>> sure = dataclasses.replace(default_case(), uncertainty=Uncertainty(
+        ...     ("soil.K",), (0.002,), ((1.0,),)))
+        >>> print(sure.summary().splitlines()[1])
+          c_a = 2.69 kPa, δ = 29.9 deg, K = 25 ± 2 mm
         """
         groups = (
             ("soil", ("c_a", "delta", "K")),
@@ -344,6 +418,8 @@ class Case:
             ("track", ("sinkage", "tilt", "exit_rule", "exit_ratio", "okello_C")),
             ("track", ("shear", "internal_resistance_rule")),
         )
+
+        unc = self.uncertainty or Uncertainty()
 
         def item(table: str, key: str) -> str | None:
             p = spec(table)[key]
@@ -359,7 +435,10 @@ class Case:
                 shown = f"{value}"
             else:  # the registry's display unit ("-" is left out)
                 unit = p.display_unit
-                shown = f"{p.to_display(value):.6g}" + ("" if unit in ("", "-") else f" {unit}")
+                shown = f"{p.to_display(value):.6g}"
+                if f"{table}.{key}" in unc.names:
+                    shown += f" ± {p.to_display(unc.sd_of(f'{table}.{key}')):.6g}"
+                shown += "" if unit in ("", "-") else f" {unit}"
             return f"{name} = {shown}"
 
         lines = [f"soil: {self.soil.name or '(unnamed)'}"]
