@@ -39,13 +39,18 @@ def test_fit_sinkage_prints_intervals_and_writes_the_soil_table(capsys, tmp_path
     assert f"{fit.plates['A'].nls['k'] / 1e3:.2f}" in row
     text = out_toml.read_text()
     assert text.startswith("# [soil] values fitted by trackcalc") and "fit-sinkage" in text
-    assert tomllib.loads(text)["soil"] == fit.soil  # every digit
+    soil = tomllib.loads(text)["soil"]
+    assert {k: v["value"] for k, v in soil.items()} == fit.soil  # every digit
+    assert {k: v["sd"] for k, v in soil.items()} == {
+        k: fit.joint.standard_error(k) for k in fit.soil}
     # the snippet goes straight into a case: the default's rubber keys plus the fit
     rubber = 'c_a = "2.69 kPa"\ndelta = 29.9\nK = "25 mm"\n'
     path = tmp_path / "case.toml"
-    path.write_text(case_text(text + rubber))
+    path.write_text(case_text(text.replace("[soil]\n", "[soil]\n" + rubber)))
     case = load_case(path)
     assert case.soil.k_c == fit.soil["k_c"] and case.soil.n == fit.soil["n"]
+    assert case.uncertainty.names == ("soil.n", "soil.k_c", "soil.k_phi")
+    assert case.uncertainty.correlation[1][2] == float(fit.joint.correlation[0, 1])
     df = trackcalc.sweep(case, "uniform", [0.2])
     assert df["drawbar_pull_N"].iloc[0] > 0
 
@@ -71,7 +76,8 @@ def test_fit_shear_surfaces_and_methods(capsys, tmp_path, surface, keys, method)
     assert code == 0 and err == ""
     fit = read_shear_csv(path).fit(surface, method)
     soil = tomllib.loads(out_toml.read_text())["soil"]
-    assert set(soil) == keys and soil == fit.soil
+    assert set(soil) == keys and {k: v["value"] for k, v in soil.items()} == fit.soil
+    assert all(v["sd"] > 0 for v in soil.values())
     for word in ("record", "tau_max kPa", "K mm", "through the peaks", "joint", "p10"):
         assert word in out, word
 

@@ -121,13 +121,14 @@ def test_fit_traction_writes_the_keys_the_case_and_the_reports(field, tmp_path, 
     assert code == 0, err
     text = keys.read_text(encoding="utf-8")
     assert "[soil]\nK = " in text and "[track]\ninternal_loss = " in text
-    assert "standard error" in text and "95 % interval" in text
+    assert ", sd = " in text and "95 % interval" in text and "[correlation]" in text
     assert "Made by: trackcalc fit-traction" in text
     from trackcalc import load_case
 
     cal = load_case(case_out)
-    k = float(re.search(r"^K = (\S+)", text, re.M).group(1))
+    k = float(re.search(r"^K = \{ value = ([^,]+),", text, re.M).group(1))
     assert cal.soil.K == k and abs(k - 0.040) < 0.001
+    assert cal.uncertainty.names == ("soil.K", "track.internal_loss")
     df = pd.read_csv(points, comment="#")
     assert len(df) == 2 * (field["n"] - field["braking"] - field["above"]) - field["lost"]
     np.testing.assert_allclose(df["trapezoidal_residual_N"],

@@ -184,12 +184,16 @@ def test_csv_round_trip(tmp_path, comparison):
 def test_calibrated_toml_fragment_matches_fit_soil_toml_form(traction_fit):
     text = traction_fit_toml(traction_fit, records_file="field.csv")
     data = tomllib.loads(text)
-    assert data == {"soil": {"K": traction_fit.case.soil.K},
-                    "track": {"internal_loss": traction_fit.case.track.internal_loss}}
     fit = traction_fit.fit
-    se, (lo, hi) = fit.standard_error("K"), fit.interval("K")
+    se_k, se_loss = fit.standard_error("K"), fit.standard_error("internal_loss")
+    assert data == {
+        "soil": {"K": {"value": traction_fit.case.soil.K, "sd": se_k}},
+        "track": {"internal_loss": {"value": traction_fit.case.track.internal_loss,
+                                    "sd": se_loss}},
+        "correlation": {"soil.K, track.internal_loss": float(fit.correlation[0, 1])}}
+    lo, hi = fit.interval("K")
     k_line = next(ln for ln in text.splitlines() if ln.startswith("K = "))
-    assert k_line == (f"K = {traction_fit.case.soil.K!r}  # m; standard error {se:.4g}; "
+    assert k_line == (f"K = {{ value = {traction_fit.case.soil.K!r}, sd = {se_k!r} }}  # m; "
                       f"95 % interval [{lo:.6g}, {hi:.6g}]")
     assert "traction records field.csv" in text
     assert "loss soft_l1, f_scale = 236.5 N; no binning." in text
@@ -200,10 +204,15 @@ def test_calibrated_case_file_loads_back_exactly(tmp_path, traction_fit):
     path = tmp_path / "calibrated.toml"
     path.write_text(traction_case_toml(traction_fit), encoding="utf-8")
     back = trackcalc.load_case(path)
-    assert dataclasses.replace(back, origin="") == dataclasses.replace(traction_fit.case,
-                                                                      origin="")
+    assert dataclasses.replace(back, origin="", uncertainty=None) == dataclasses.replace(
+        traction_fit.case, origin="")
     assert repr(back.soil.K) == repr(traction_fit.fit["K"])
     assert repr(back.track.internal_loss) == repr(traction_fit.fit["internal_loss"])
+    # the calibrated keys carry the calibration's standard errors and correlation
+    fit = traction_fit.fit
+    assert back.uncertainty.names == ("soil.K", "track.internal_loss")
+    assert back.uncertainty.sd == tuple(float(s) for s in fit.standard_errors)
+    assert back.uncertainty.correlation[0][1] == float(fit.correlation[0, 1])
 
 
 def _boom_after_writing(monkeypatch):

@@ -284,7 +284,8 @@ def test_fit_soil_toml_units_come_from_the_registry(monkeypatch):
     p = np.array([10e3, 20e3, 30e3])
     fit = fit_coulomb_line(p, 1e3 + 0.5 * p + np.array([10.0, -20.0, 10.0]))
     comments = {ln.split(" = ")[0]: ln.split("#")[1].split(";")[0].strip()
-                for ln in soiltoml.fit_soil_toml(fit).splitlines() if " = " in ln}
+                for ln in soiltoml.fit_soil_toml(fit).split("[correlation]")[0].splitlines()
+                if " = " in ln}
     assert comments == {k: parameter("soil", k).si_unit for k in fit.soil}
 
     @dataclasses.dataclass
@@ -292,7 +293,7 @@ def test_fit_soil_toml_units_come_from_the_registry(monkeypatch):
         si_unit: str
 
     monkeypatch.setattr(soiltoml, "parameter", lambda table, key: Stub(f"U_{key}"))
-    assert "# U_c_a; standard error" in soiltoml.fit_soil_toml(fit)
+    assert "# U_c_a; 95 % interval" in soiltoml.fit_soil_toml(fit)
 
 
 def test_workbook_inputs_units_come_from_the_registry():

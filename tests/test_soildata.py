@@ -228,7 +228,8 @@ def test_a_published_set_round_trips_through_a_case_file_with_its_units(case_fil
     b = np.repeat([0.05, 0.2], 16)
     fit = fit_sinkage(np.repeat(["A", "B"], 16), z,
                       bekker_pressure(z, soil.k_c, soil.k_phi, soil.n, b), b)
-    table = fit_soil_toml(fit, header=["fitted"]) + 'c_a = "2.69 kPa"\ndelta = 29.9\nK = 0.025\n'
+    table = fit_soil_toml(fit, header=["fitted"],
+                          extra={"c_a": "2.69 kPa", "delta": 29.9, "K": 0.025})
     base = trackcalc.default_case_text()
     fitted = load_case(case_file(text=case_text(table, base), name="fitted.toml")).soil
     for key in ("n", "k_c", "k_phi"):
@@ -482,10 +483,13 @@ def test_soil_toml_round_trips_every_digit():
 def test_fit_soil_toml_comments_and_steel_K():
     steel = read_shear_csv(sample_records("shear-steel")).fit("steel")
     text = fit_soil_toml(steel)
-    assert set(tomllib.loads(text)["soil"]) == {"c", "phi"}
+    soil = tomllib.loads(text)["soil"]
+    assert set(soil) == {"c", "phi"}
+    assert soil["phi"] == {"value": steel.soil["phi"],
+                           "sd": steel.line.standard_error("phi")}
     assert "K (soil on soil, eq. 2.6)" in text and "not a case key" in text
     line = next(ln for ln in text.splitlines() if ln.startswith("phi ="))
-    assert "deg; standard error" in line and "95 % interval [" in line
+    assert "# deg; 95 % interval [" in line
     with pytest.raises(InputError, match="per-plate fit gives no k_c"):
         fit_soil_toml(read_sinkage_csv(sample_records("sinkage")).fit(joint=False))
 
@@ -506,9 +510,16 @@ def test_fit_soil_toml_of_several_fits():
     rubber = read_shear_csv(sample_records("shear-rubber")).fit("rubber")
     steel = read_shear_csv(sample_records("shear-steel")).fit("steel")
     text = fit_soil_toml([sink, rubber, steel], extra={"name": "fitted"})
-    soil = tomllib.loads(text)["soil"]
-    assert soil == {"name": "fitted", **sink.soil, **rubber.soil, **steel.soil}
+    data = tomllib.loads(text)
+    soil = data["soil"]
+    assert {k: v["value"] if isinstance(v, dict) else v for k, v in soil.items()} == {
+        "name": "fitted", **sink.soil, **rubber.soil, **steel.soil}
     assert list(soil)[0] == "name"
-    assert text.count("standard error") == 8
+    assert text.count(", sd = ") == 8 and text.count("95 % interval") == 8
+    # correlations within each fit only: k_c, k_phi, n jointly; c_a, delta of the line
+    # through the peaks (the mean K is a fit of its own); c, phi of the steel line
+    assert set(data["correlation"]) == {
+        "soil.k_c, soil.k_phi", "soil.k_c, soil.n", "soil.k_phi, soil.n",
+        "soil.c_a, soil.delta", "soil.c, soil.phi"}
     with pytest.raises(InputError, match=r"give \[soil\] c_a"):
         fit_soil_toml([rubber, rubber])

@@ -356,8 +356,10 @@ def _est(fit, name, scale, fmt):
 def _fit_header(args, command, what):
     pct = f"{100 * args.confidence:g} %"
     return [f"[soil] values fitted by trackcalc {__version__} ({command}) from {args.file}:",
-            what, f"SI units (angles in degrees); standard errors and {pct} intervals in the "
-            "comments.", "Merge into the [soil] table of a case file (docs/case-file.md)."]
+            what, f"SI units (angles in degrees); sd: the standard error; {pct} intervals in the "
+            "comments; [correlation]: the fit's correlations.",
+            "Merge into the [soil] and [correlation] tables of a case file (docs/case-file.md, "
+            "Uncertain values)."]
 
 
 def _cmd_fit_sinkage(args, outputs: _Outputs) -> int:

@@ -355,8 +355,12 @@ def _correlation(raw: dict, sds: dict, where: str) -> Uncertainty | None:
         label = f'{where}[correlation] "{pair}"'
         parts = [x.strip() for x in pair.split(",")]
         if len(parts) != 2 or not all(parts):
+            hint = ""
+            if any(pair in table_spec(t) for t in ("soil", "vehicle", "track")):
+                hint = (f"; {pair} looks like a key of another table, written below "
+                        "[correlation]: move it above the [correlation] line")
             raise CaseFileError(f'{label} must name two keys, "table.key, table.key" (e.g. '
-                                '"soil.c_a, soil.delta")')
+                                f'"soil.c_a, soil.delta"){hint}')
         for name in parts:
             if name not in index:
                 raise CaseFileError(f"{label} = {value!r}: {name} has no sd; a correlation "

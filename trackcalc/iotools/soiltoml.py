@@ -1,13 +1,17 @@
-"""Writing ``[soil]`` tables and case files, fitted values commented with their uncertainty.
+"""Writing ``[soil]`` tables and case files, fitted values with their uncertainty.
 
 :func:`soil_toml` and :func:`case_text` turn fitted values into a ``[soil]``
-table or a whole case file; :func:`fit_soil_toml` comments each value with
-its standard error and interval.
+table or a whole case file; :func:`fit_soil_toml` writes each fitted value
+as ``{ value = ..., sd = ... }`` (the fit's standard error), comments it with
+its unit and interval, and adds a ``[correlation]`` table of the fit's
+correlations, the form a case file reads (docs/case-file.md, "Uncertain
+values").
 """
 
 from __future__ import annotations
 
 import json
+import tomllib
 
 import numpy as np
 
@@ -16,7 +20,7 @@ from ..core.parameters import parameter, spec
 from ..fitting import FitResult, ShearFit, SinkageFit
 from .casefile import default_case_text
 
-__all__ = ["soil_toml", "fit_soil_toml", "case_text", "traction_fit_toml",
+__all__ = ["soil_toml", "fit_soil_toml", "case_text", "correlation_toml", "traction_fit_toml",
            "traction_case_toml"]
 
 # ---------------------------------------------------------------------------
@@ -63,11 +67,81 @@ def soil_toml(soil: dict, comments: dict | None = None, header=()) -> str:
     lines = [f"# {h}" if h else "#" for h in header]
     lines.append("[soil]")
     for key, value in soil.items():
-        text = f"{key} = {_toml_value(value)}"
+        if isinstance(value, dict):  # an uncertain value, as Case.to_dict gives it
+            text = f"{key} = {_uncertain_value(value)}"
+        else:
+            text = f"{key} = {_toml_value(value)}"
         if comments.get(key):
             text += f"  # {comments[key]}"
         lines.append(text)
     return "\n".join(lines) + "\n"
+
+
+def _uncertain_value(value: dict) -> str:
+    """``{ value = v, sd = s }`` (or the interval form) as TOML, every digit of each number."""
+    unknown = set(value) - {"value", "sd", "interval"}
+    if unknown:
+        raise InputError(f"cannot write {value!r} as a case value: unknown key "
+                         f"{sorted(unknown)[0]!r} (an uncertain value has value, sd or interval)")
+    return _case_value(value)
+
+
+def correlation_toml(pairs: dict, comments: dict | None = None) -> str:
+    """A ``[correlation]`` table as TOML text: ``"soil.c_a, soil.delta" = -0.93``.
+
+    Parameters
+    ----------
+    pairs : dict
+        ``{"table.key, table.key": rho}``, as :meth:`Uncertainty.pairs
+        <trackcalc.models.case.Uncertainty.pairs>` gives them [-]
+    comments : dict, optional
+        a comment to put after a pair's value [-]
+
+    Returns
+    -------
+    str
+        the table, ending in a newline; empty for no pairs
+
+    Examples
+    --------
+    >>> print(correlation_toml({"soil.c_a, soil.delta": -0.93}), end="")
+    [correlation]
+    "soil.c_a, soil.delta" = -0.93
+    """
+    if not pairs:
+        return ""
+    comments = comments or {}
+    lines = ["[correlation]"]
+    for pair, rho in pairs.items():
+        text = f"{json.dumps(pair)} = {_toml_value(rho)}"
+        if comments.get(pair):
+            text += f"  # {comments[pair]}"
+        lines.append(text)
+    return "\n".join(lines) + "\n"
+
+
+def _fit_pairs(entries) -> dict:
+    """``{"soil.a, soil.b": rho}`` between written keys of one and the same fit.
+
+    ``entries`` is a list of ``(name "table.key", FitResult, parameter name)``
+    of the keys written with an sd; pairs of keys from different fits are
+    left out (those fits know nothing of each other).
+    """
+    out = {}
+    for i, (a, ra, na) in enumerate(entries):
+        for b, rb, nb in entries[i + 1:]:
+            if ra is not rb:
+                continue
+            rho = float(ra.correlation[ra._index(na), ra._index(nb)])
+            if np.isfinite(rho):
+                out[f"{a}, {b}"] = min(1.0, max(-1.0, rho))  # round-off beyond +-1
+    return out
+
+
+def _with_sd(value: float, result, name: str):
+    """``{"value": v, "sd": se}``, or the bare value where the fit has no standard error."""
+    se = result.standard_error(name)
+    return {"value": float(value), "sd": float(se)} if np.isfinite(se) else float(value)
 
 
 def _unit_of(key: str, table: str = "soil") -> str:
@@ -128,8 +202,13 @@ def fit_soil_toml(fit, header=(), extra=None) -> str:
     Returns
     -------
     str
-        ``[soil]`` and one line per key: the estimate in SI (all digits),
-        then its unit, standard error and interval as a comment
+        ``[soil]`` and one line per key: ``{ value = estimate, sd = standard
+        error }`` in SI (all digits; a bare estimate where the fit has no
+        standard error), then its unit and interval as a comment; then
+        ``[correlation]`` with the correlations between the keys of each fit
+        (none between keys of different fits).  :func:`trackcalc.load_case`
+        reads it, merged into a case (:func:`case_text`), as the fit's
+        values, standard errors and correlations.
 
     Raises
     ------
@@ -143,34 +222,53 @@ def fit_soil_toml(fit, header=(), extra=None) -> str:
     >>> p = np.array([10e3, 20e3, 30e3])
     >>> fit = fit_coulomb_line(p, 1e3 + 0.5 * p + np.array([10.0, -20.0, 10.0]))
     >>> text = fit_soil_toml(fit)
-    >>> print(text.splitlines()[2].split("#")[1])
-     deg; standard error 0.07939; 95 % interval [25.5563, 27.5738]
-    >>> tomllib.loads(text)["soil"] == fit.soil
+    >>> line = text.splitlines()[2]
+    >>> print(line.split(",")[0], "...", line.split("#")[1])
+    delta = { value = 26.56505117707799 ...  deg; 95 % interval [25.5563, 27.5738]
+    >>> soil = tomllib.loads(text)["soil"]
+    >>> soil["c_a"]["value"] == fit["c_a"], soil["c_a"]["sd"] == fit.standard_error("c_a")
+    (True, True)
+    >>> bool(tomllib.loads(text)["correlation"]["soil.c_a, soil.delta"] == fit.correlation[0, 1])
     True
     """
     fits = list(fit) if isinstance(fit, (list, tuple)) else [fit]
     soil = dict(extra or {})
     comments = {}
     header = list(header)
+    entries = []
     for one in fits:
         for key, (result, name) in _providers(one).items():
             if key in soil:
                 raise InputError(f"two fits (or extra) give [soil] {key}: pass each key once")
-            soil[key] = float(one.soil[key])
-            se = result.standard_error(name)
-            lo, hi = result.interval(name)
-            unit = _unit_of(key)
-            pct = f"{100 * result.confidence:g} %"
-            if np.isfinite(se):
-                comments[key] = (f"{unit}; standard error {se:.4g}; {pct} interval "
-                                 f"[{lo:.6g}, {hi:.6g}]")
-            else:
-                comments[key] = f"{unit}; no standard error (no degree of freedom)"
+            soil[key] = _with_sd(one.soil[key], result, name)
+            comments[key] = _uncertainty_comment(result, name, _unit_of(key))
+            if isinstance(soil[key], dict):
+                entries.append((f"soil.{key}", result, name))
         if getattr(one, "surface", None) == "steel":
             K = one.joint if one.method == "joint" else one.K
             header.append(f"K (soil on soil, eq. 2.6) = {K['K']:.6g} m is not a case key: the "
                           "case's K is the rubber's (eq. 4.2)")
-    return soil_toml(soil, comments, header)
+    corr = correlation_toml(_fit_pairs(entries))
+    return soil_toml(soil, comments, header) + (f"\n{corr}" if corr else "")
+
+
+def _blocks(lines):
+    """``{table name: (start, stop)}`` of each ``[table]`` line and the lines up to the next."""
+    heads = [i for i, ln in enumerate(lines) if ln.lstrip().startswith("[")]
+    out = {}
+    for k, i in enumerate(heads):
+        name = lines[i].strip()
+        out.setdefault(name, []).append((i, heads[k + 1] if k + 1 < len(heads) else len(lines)))
+    return out
+
+
+def _pair_names(line: str) -> set:
+    """The ``table.key`` names of one ``[correlation]`` line (empty for a comment or blank)."""
+    try:
+        data = tomllib.loads(line)
+    except tomllib.TOMLDecodeError:
+        return set()
+    return {x.strip() for pair in data for x in pair.split(",")}
 
 
 def case_text(soil_table: str, base_text: str | None = None) -> str:
@@ -179,8 +277,9 @@ def case_text(soil_table: str, base_text: str | None = None) -> str:
     Parameters
     ----------
     soil_table : str
-        the new ``[soil]`` table, e.g. from :func:`soil_toml` (with its
-        ``[soil]`` line) [-]
+        the new ``[soil]`` table, e.g. from :func:`soil_toml` or
+        :func:`fit_soil_toml` (with its ``[soil]`` line), optionally followed
+        by a ``[correlation]`` table [-]
     base_text : str, optional
         the case file to start from; default the built-in case
         (:func:`trackcalc.default_case_text`) [-]
@@ -189,7 +288,15 @@ def case_text(soil_table: str, base_text: str | None = None) -> str:
     -------
     str
         the case file text: the base's comments, ``[vehicle]``, ``[track]``
-        and ``[run]`` tables, and the new ``[soil]``
+        and ``[run]`` tables, and the new ``[soil]``.  Correlations: the
+        base's pairs that name a ``soil.`` key are dropped with the soil they
+        belong to, its other pairs kept, and those of ``soil_table`` added.
+
+    Raises
+    ------
+    InputError
+        for a base without exactly one ``[soil]`` line, or a ``soil_table``
+        with tables other than ``[soil]`` and ``[correlation]``.
 
     Examples
     --------
@@ -204,10 +311,35 @@ def case_text(soil_table: str, base_text: str | None = None) -> str:
     starts = [i for i, ln in enumerate(lines) if ln.strip() == "[soil]"]
     if len(starts) != 1:
         raise InputError("the base case must have exactly one [soil] line")
-    start = starts[0]
+    new = soil_table.splitlines()
+    new_blocks = _blocks(new)
+    other = sorted(set(new_blocks) - {"[soil]", "[correlation]"})
+    if other:
+        raise InputError(f"the [soil] table to put in has another table, {other[0]}: only "
+                         "[soil] and [correlation] are merged into a case")
+    new_corr = [ln for a, b in new_blocks.get("[correlation]", []) for ln in new[a + 1:b]
+                if ln.strip()]
+    base_corr = _blocks(lines).get("[correlation]", [])
+    if base_corr and new_corr:  # one [correlation] table: the base's, with the new pairs
+        a, b = base_corr[0]
+        kept = [ln for ln in lines[a + 1:b]
+                if not any(x.startswith("soil.") for x in _pair_names(ln))]
+        while kept and not kept[-1].strip():
+            kept.pop()
+        lines = lines[:a + 1] + kept + new_corr + ([""] if b < len(lines) else []) + lines[b:]
+        first = min(a for a, _ in new_blocks["[correlation]"])
+        new = new[:first]
+        while new and not new[-1].strip():
+            new.pop()
+    elif base_corr:  # soil pairs of the base refer to the soil that is replaced
+        a, b = base_corr[0]
+        lines = lines[:a + 1] + [ln for ln in lines[a + 1:b]
+                                 if not any(x.startswith("soil.") for x in _pair_names(ln))] \
+            + lines[b:]
+    start = next(i for i, ln in enumerate(lines) if ln.strip() == "[soil]")
     stop = next((i for i in range(start + 1, len(lines))
                  if lines[i].lstrip().startswith("[")), len(lines))
-    table = soil_table if soil_table.endswith("\n") else soil_table + "\n"
+    table = "\n".join(new) + "\n"
     head = "\n".join(lines[:start])
     tail = "\n".join(lines[stop:])
     return (head + "\n" if head else "") + table + "\n" + tail + "\n"
@@ -218,12 +350,13 @@ def case_text(soil_table: str, base_text: str | None = None) -> str:
 
 
 def _uncertainty_comment(result, name, unit) -> str:
-    """``unit; standard error ...; 95 % interval [...]``, as :func:`fit_soil_toml` writes it."""
+    """``unit; 95 % interval [...]``, the comment of a value :func:`fit_soil_toml` writes
+    (its standard error is the value's sd)."""
     se = result.standard_error(name)
     lo, hi = result.interval(name)
     pct = f"{100 * result.confidence:g} %"
     if np.isfinite(se):
-        return f"{unit}; standard error {se:.4g}; {pct} interval [{lo:.6g}, {hi:.6g}]"
+        return f"{unit}; {pct} interval [{lo:.6g}, {hi:.6g}]"
     return f"{unit}; no standard error (no degree of freedom)"
 
 
@@ -238,21 +371,26 @@ def _traction_header(tf, records_file=None):
            f"loss {tf.loss}" + ("" if tf.f_scale is None else f", f_scale = {tf.f_scale:.4g} N")
            + "; " + (f"binning: {tf.binning}" if tf.binning else "no binning") + ".",
            f"{fit.n_points} points, R² = {fit.r_squared:.6f}, RMSE = {fit.rmse:.4g} N.",
-           f"SI units (angles in degrees); standard errors and {100 * fit.confidence:g} % "
-           "intervals in the comments."]
+           f"SI units (angles in degrees); sd: the standard error; {100 * fit.confidence:g} % "
+           "intervals in the comments; [correlation]: the estimates' correlations."]
     out += [f"warning: {w}" for w in fit.warnings]
     return out
 
 
 def _calibrated(tf):
-    """``{table: {key: (value, comment)}}`` of a TractionFit's estimates, in ``tf.free``'s order."""
+    """``{table: {key: (value, comment)}}`` of a TractionFit's estimates, in ``tf.free``'s
+    order, each value ``{"value": v, "sd": se}`` (bare without a standard error), and the
+    ``[correlation]`` pairs between them."""
     out: dict = {}
+    entries = []
     for full, name, unit in zip(tf.free, tf.fit.names, tf.fit.units, strict=True):
         table, _, key = full.rpartition(".")
-        value = float(getattr(getattr(tf.case, table), key))
+        value = _with_sd(getattr(getattr(tf.case, table), key), tf.fit, name)
         unit = _unit_of(key, table) or unit
         out.setdefault(table, {})[key] = (value, _uncertainty_comment(tf.fit, name, unit))
-    return out
+        if isinstance(value, dict):
+            entries.append((f"{table}.{key}", tf.fit, name))
+    return out, _fit_pairs(entries)
 
 
 def _table_lines(table, items):
@@ -280,11 +418,12 @@ def traction_fit_toml(traction_fit, records_file=None, header=()) -> str:
     """The calibrated keys of a traction calibration as a case-file fragment.
 
     Each key goes in its own table (``[soil] K``, ``[track]
-    internal_loss``), in the form :func:`fit_soil_toml` writes: the estimate
-    in SI with all its digits, then its unit, standard error and interval as
-    a comment.  Comment lines above say what was calibrated, from which
-    records, with which model, loss and binning, the fit's R² and RMSE and
-    its warnings.
+    internal_loss``), in the form :func:`fit_soil_toml` writes:
+    ``{ value = estimate, sd = standard error }`` in SI with all digits, then
+    its unit and interval as a comment; a ``[correlation]`` table holds the
+    estimates' correlations.  Comment lines above say what was calibrated,
+    from which records, with which model, loss and binning, the fit's R² and
+    RMSE and its warnings.
 
     Parameters
     ----------
@@ -315,15 +454,23 @@ def traction_fit_toml(traction_fit, records_file=None, header=()) -> str:
     ...     cal = calibrate_traction(default_case(), rec, "trapezoidal", "K, internal_loss")
     >>> text = traction_fit_toml(cal)
     >>> print(next(ln for ln in text.splitlines() if ln.startswith("K =")).split("#")[1])
-     m; standard error 0.0003427; 95 % interval [0.0394512, 0.0408014]
-    >>> tomllib.loads(text)["track"]["internal_loss"] == cal.case.track.internal_loss
+     m; 95 % interval [0.0394512, 0.0408014]
+    >>> data = tomllib.loads(text)
+    >>> data["track"]["internal_loss"]["value"] == cal.case.track.internal_loss
     True
+    >>> data["soil"]["K"]["sd"] == cal.fit.standard_error("K")
+    True
+    >>> list(data["correlation"])
+    ['soil.K, track.internal_loss']
     """
     tf = traction_fit
     lines = [f"# {h}" if h else "#" for h in [*header, *_traction_header(tf, records_file)]]
-    for table, items in _calibrated(tf).items():
+    cal, pairs = _calibrated(tf)
+    for table, items in cal.items():
         lines.append("")
         lines += _table_lines(table, items)
+    if pairs:
+        lines += ["", correlation_toml(pairs).rstrip("\n")]
     return "\n".join(lines) + "\n"
 
 
@@ -333,8 +480,12 @@ def traction_case_toml(traction_fit, records_file=None, header=()) -> str:
     Every key of the calibrated case (:attr:`TractionFit.case`), in SI
     (angles in degrees) with all digits, so that
     :func:`trackcalc.load_case` reads back the same case; the calibrated
-    keys commented with their unit, standard error and interval as in
-    :func:`traction_fit_toml`, the header the same.
+    keys as :func:`traction_fit_toml` writes them (``{ value, sd }``, unit
+    and interval in the comment, their correlations in ``[correlation]``),
+    the header the same.  The starting case's uncertainty stays on the keys
+    that were not calibrated, with their correlations among themselves; a
+    calibrated key's correlations with those keys are not known and are
+    left out.
 
     Parameters
     ----------
@@ -363,13 +514,21 @@ def traction_case_toml(traction_fit, records_file=None, header=()) -> str:
     >>> back = parse_case(tomllib.loads(traction_case_toml(cal)))
     >>> back.soil.K == cal.case.soil.K, back.track == cal.case.track
     (True, True)
+    >>> back.uncertainty.names, back.uncertainty.sd == (cal.fit.standard_error("K"),)
+    (('soil.K',), True)
     """
     tf = traction_fit
-    cal = _calibrated(tf)
+    cal, pairs = _calibrated(tf)
     head = [*header, *_traction_header(tf, records_file),
             "Every key of the starting case, SI, the calibrated ones commented."]
     lines = [f"# {h}" if h else "#" for h in head]
     data = tf.case.to_dict()
+    calibrated = {f"{t}.{k}" for t, items in cal.items() for k in items}
+    # the starting case's uncertainty stays on the keys not calibrated; a calibrated key
+    # takes the calibration's, and its correlations with the others are not known
+    correlation = {pair: rho for pair, rho in data.get("correlation", {}).items()
+                   if not {x.strip() for x in pair.split(",")} & calibrated}
+    correlation.update(pairs)
     for table in ("soil", "vehicle", "track", "run"):
         items = {}
         for key, value in data[table].items():
@@ -377,7 +536,7 @@ def traction_case_toml(traction_fit, records_file=None, header=()) -> str:
                 continue  # nothing to fill from: every soil key is written
             comment = ""
             if key in cal.get(table, {}):
-                comment = cal[table][key][1]
+                value, comment = cal[table][key]
             elif table != "run":
                 unit = _unit_of(key, table)
                 if unit and unit != "-" and spec(table)[key].kind not in ("str", "choice"):
@@ -385,4 +544,6 @@ def traction_case_toml(traction_fit, records_file=None, header=()) -> str:
             items[key] = (value, comment)
         lines.append("")
         lines += _table_lines(table, items)
+    if correlation:
+        lines += ["", correlation_toml(correlation).rstrip("\n")]
     return "\n".join(lines) + "\n"
