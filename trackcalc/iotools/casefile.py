@@ -163,7 +163,7 @@ def _uncertain_values(uncertain: dict, table: str, plain: dict, where: str,
         label = f"[{table}] {key}"
         unit = p.si_unit if p.si_unit not in ("", "-") else "the unit of the value"
 
-        def number(x, what):
+        def number(x, what, p=p, label=label, unit=unit):
             if isinstance(x, bool) or not isinstance(x, (str, numbers.Real)):
                 raise CaseFileError(f"{where}{label} {what} = {x!r} must be a number or a "
                                     f"quantity string in {unit}")
