@@ -336,3 +336,10 @@ def test_uncertainty_equality_is_by_value():
     assert a == Uncertainty(("soil.K",), (0.002,), ((1.0,),))
     assert a != Uncertainty(("soil.K",), (0.003,), ((1.0,),))
     assert hash(a) == hash(Uncertainty(("soil.K",), (0.002,), ((1.0,),)))
+
+
+def test_case_text_leaves_no_empty_correlation_table():
+    base = text_with(K_SD, CA_SD, extra='\n[correlation]\n"soil.c_a, soil.K" = 0.5\n')
+    text = case_text(soil_toml({"c_a": 2690.0, "delta": 29.9, "K": 0.025, "n": 0.7,
+                                "k_c": 5270.0, "k_phi": 1515040.0}), base)
+    assert "[correlation]" not in text and parse(text).uncertainty is None

@@ -333,9 +333,13 @@ def case_text(soil_table: str, base_text: str | None = None) -> str:
             new.pop()
     elif base_corr:  # soil pairs of the base refer to the soil that is replaced
         a, b = base_corr[0]
-        lines = lines[:a + 1] + [ln for ln in lines[a + 1:b]
-                                 if not any(x.startswith("soil.") for x in _pair_names(ln))] \
-            + lines[b:]
+        kept = [ln for ln in lines[a + 1:b]
+                if not any(x.startswith("soil.") for x in _pair_names(ln))]
+        if not any(ln.strip() for ln in kept):  # nothing left: no [correlation] line either
+            kept, a = [], a - 1
+            while a >= 0 and not lines[a].strip():
+                a -= 1
+        lines = lines[:a + 1] + kept + lines[b:]
     start = next(i for i, ln in enumerate(lines) if ln.strip() == "[soil]")
     stop = next((i for i in range(start + 1, len(lines))
                  if lines[i].lstrip().startswith("[")), len(lines))
