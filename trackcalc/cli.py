@@ -437,8 +437,10 @@ def _est(fit, name, scale, fmt):
 def _fit_header(args, command, what):
     pct = f"{100 * args.confidence:g} %"
     return [f"[soil] values fitted by trackcalc {__version__} ({command}) from {args.file}:",
-            what, f"SI units (angles in degrees); standard errors and {pct} intervals in the "
-            "comments.", "Merge into the [soil] table of a case file (docs/case-file.md)."]
+            what, f"SI units (angles in degrees); sd: the standard error; {pct} intervals in the "
+            "comments; [correlation]: the fit's correlations.",
+            "Merge into the [soil] and [correlation] tables of a case file (docs/case-file.md, "
+            "Uncertain values)."]
 
 
 def _cmd_fit_sinkage(args, outputs: _Outputs) -> int:
@@ -971,8 +973,8 @@ def _add_report_output(p):
 
 def _add_fit_output(p):
     p.add_argument("--toml", metavar="OUT.toml",
-                   help="write the fitted values, commented with their standard errors and "
-                        "intervals, to OUT.toml")
+                   help="write the fitted values as { value, sd } (sd: the standard error), "
+                        "commented with their intervals, and their correlations, to OUT.toml")
     p.add_argument("--force", action="store_true", help="overwrite an existing OUT.toml")
     p.add_argument("--confidence", type=float, default=0.95,
                    help="level of the intervals (default 0.95)")
