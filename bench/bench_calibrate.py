@@ -8,7 +8,8 @@ Issue 11's goals on this machine: three parameters of the trapezoidal model
 in at most 10 s, of the flexible model in at most 120 s.  The records are
 made by :func:`trackcalc.analysis.synthetic.synthetic_traction` from the
 default case with K = 40 mm, c_a = 3.0 kPa and internal_loss = 0.05 (the
-default case has 25 mm, 2.69 kPa and 0.03) with the model being timed, slips uniform in [0.5 %, 50 %],
+default case has 25 mm, 2.69 kPa and 0.03) with the model being timed, slips
+uniform in [0.5 %, 50 %],
 noise 300 N on the drawbar pull and 200 N on the tractive effort, at two
 loads (24 and 30 kN, half the points each), written to a CSV with 1 % NaN
 drawbar pulls and 2 % negative slips, as a field logger gives them.

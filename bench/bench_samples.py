@@ -22,10 +22,15 @@ import tempfile
 import time
 from pathlib import Path
 
-from trackcalc.iotools.casefile import default_case_text
+from trackcalc.iotools.soiltoml import case_text
 
 UNCERTAIN = """
 [soil]
+name = "Table 4.1 soil, 21.6 % water content, with uncertainty"
+n = 0.7
+k_c = "5.27 kN/m^(n+1)"
+c = "2.59 kPa"
+phi = "31.1 deg"
 c_a = { value = "2.69 kPa", sd = "0.2 kPa" }
 delta = { value = "29.9 deg", sd = "1.0 deg" }
 K = { value = "25 mm", sd = "3 mm" }
@@ -37,23 +42,8 @@ k_phi = { value = "1515.04 kN/m^(n+2)", sd = "100 kN/m^(n+2)" }
 
 
 def uncertain_case_text() -> str:
-    """The default case with the [soil] values above replaced and a [correlation] table."""
-    import tomllib
-
-    base = tomllib.loads(default_case_text())
-    lines = []
-    for line in default_case_text().splitlines():
-        key = line.split("=")[0].strip()
-        if key in ("c_a", "delta", "K", "k_phi") and "=" in line:
-            continue  # given below, with their sd
-        lines.append(line)
-    text = "\n".join(lines)
-    extra = dict(line.split(" = ", 1) for line in UNCERTAIN.split("[soil]")[1].split(
-        "[correlation]")[0].strip().splitlines())
-    text = text.replace("[soil]\n", "[soil]\n" + "\n".join(f"{k} = {v}" for k, v in
-                                                            extra.items()) + "\n", 1)
-    del base
-    return text + "\n[correlation]\n" + UNCERTAIN.split("[correlation]")[1].strip() + "\n"
+    """The default case with the [soil] table above (values with their sd) in place."""
+    return case_text(UNCERTAIN.strip() + "\n")
 
 
 def main(argv=None) -> int:

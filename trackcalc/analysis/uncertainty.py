@@ -33,7 +33,7 @@ import numpy as np
 import pandas as pd
 
 from ..core.errors import InputError
-from ..models.batch import NUMERIC_COLUMNS, batch_sweep
+from ..models.batch import FLAT_CHUNK, NUMERIC_COLUMNS, batch_sweep
 from ..models.case import Case
 from ..models.results import check_slip
 from ..models.sweep import MODELS
@@ -202,7 +202,13 @@ def monte_carlo(case: Case, models=None, n=1000, seed=0, slip=None, *, executor=
     values, ok, errors = {}, {}, {}
     total = len(models) * samples.values.shape[0]
     done = 0
-    step = int(chunk_size) if chunk_size else max(1, samples.values.shape[0] // 20)
+    if chunk_size:
+        step = int(chunk_size)
+    else:  # about 20 progress steps; on an executor, chunks that keep every worker busy
+        step = max(1, samples.values.shape[0] // 20)
+        if executor is not None:
+            workers = getattr(executor, "_max_workers", None) or 2
+            step = max(step, 4 * FLAT_CHUNK * workers)
     for m in models:
         parts = []
         for s in range(0, samples.values.shape[0], step):

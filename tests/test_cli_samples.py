@@ -1,0 +1,129 @@
+"""``trackcalc run --samples``: Monte Carlo bands from a case with uncertain values (issue 12)."""
+
+from __future__ import annotations
+
+import io
+import os
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from trackcalc import cli, load_case
+from trackcalc.analysis.uncertainty import monte_carlo
+from trackcalc.iotools.soiltoml import case_text
+
+SOIL = """[soil]
+name = "Table 4.1 soil with uncertainty"
+n = 0.7
+k_c = "5.27 kN/m^(n+1)"
+k_phi = "1515.04 kN/m^(n+2)"
+c = "2.59 kPa"
+phi = "31.1 deg"
+c_a = { value = "2.69 kPa", sd = "0.2 kPa" }
+delta = { value = "29.9 deg", interval = ["27.9 deg", "31.9 deg"] }
+K = { value = "25 mm", sd = "3 mm" }
+
+[correlation]
+"soil.c_a, soil.delta" = -0.9
+"""
+
+
+@pytest.fixture
+def case_file(tmp_path):
+    path = tmp_path / "uncertain.toml"
+    path.write_text(case_text(SOIL), encoding="utf-8")
+    return path
+
+
+def test_run_samples_prints_bands_and_writes_csv_and_workbook(case_file, tmp_path, capsys):
+    import openpyxl
+
+    csv, book = tmp_path / "bands.csv", tmp_path / "bands.xlsx"
+    code = cli.main(["run", str(case_file), "--model", "uniform,trapezoidal", "--slip",
+                     "0:0.4:9", "--samples", "300", "--seed", "7", "-o", str(csv), "-o",
+                     str(book)])
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    assert "Monte Carlo: 300 samples (seed 7)" in out
+    assert "soil.c_a ± 0.2 kPa" in out and "soil.K ± 3 mm" in out
+    assert "1st-order sd" in out and "largest drawbar pull [kN]" in out
+    df = pd.read_csv(csv, comment="#")
+    for col in ("drawbar_pull_N", "tractive_efficiency"):
+        for s in ("mean", "sd", "q025", "q500", "q975"):
+            assert f"{col}_{s}" in df.columns
+    assert len(df) == 2 * 9 and set(df["model"]) == {"uniform", "trapezoidal"}
+    # the same seed through the API gives the same numbers
+    ref = monte_carlo(load_case(case_file), ["uniform", "trapezoidal"], n=300, seed=7,
+                      slip=np.linspace(0, 0.4, 9)).table()
+    np.testing.assert_allclose(df["drawbar_pull_N_q975"], ref["drawbar_pull_N_q975"],
+                               rtol=1e-9)
+    wb = openpyxl.load_workbook(book)
+    assert "Bands" in wb.sheetnames and wb.sheetnames[-1] == "About"
+    assert wb["Bands chart"]._charts
+    wb.close()
+
+
+def test_samples_need_an_uncertain_case_and_sensible_options(tmp_path, capsys):
+    for argv, message in ((["--samples", "10"], "no uncertainty"),
+                          (["--samples", "0"], "--samples 0"),
+                          (["--samples", "10", "--processes", "0"], "--processes 0"),
+                          (["--samples", "10", "--processes", "2", "--scheduler", "x:1"],
+                           "give one of them")):
+        code = cli.main(["run"] + argv)
+        out, err = capsys.readouterr()
+        assert code == 2, (argv, err)
+        assert message in err and err.count("\n") == 1, (argv, err)
+
+
+def test_samples_on_a_process_pool_equal_the_serial_run(case_file, tmp_path, capsys):
+    a, b = tmp_path / "a.csv", tmp_path / "b.csv"
+    for out, extra in ((a, []), (b, ["--processes", "2"])):
+        code = cli.main(["run", str(case_file), "--model", "trapezoidal", "--slip", "0:0.4:5",
+                         "--samples", "200", "-o", str(out)] + extra)
+        assert code == 0, capsys.readouterr().err
+    capsys.readouterr()
+    assert a.read_text().splitlines()[1:] == b.read_text().splitlines()[1:]
+
+
+def test_progress_shows_only_on_a_terminal_after_the_wait():
+    class Tty(io.StringIO):
+        def isatty(self):
+            return True
+
+    old = cli.sys.stderr
+    try:
+        cli.sys.stderr = Tty()
+        p = cli._Progress("samples", after_s=0.0)
+        p(50, 200)
+        p.close()
+        shown = cli.sys.stderr.getvalue()
+        cli.sys.stderr = io.StringIO()  # not a terminal: nothing
+        q = cli._Progress("samples", after_s=0.0)
+        q(50, 200)
+        q.close()
+        quiet = cli.sys.stderr.getvalue()
+    finally:
+        cli.sys.stderr = old
+    assert "\rsamples 50/200 (25 %)" in shown and shown.endswith("\n")
+    assert quiet == ""
+
+
+@pytest.mark.skipif(os.environ.get("CI", "").lower() != "true" and
+                    __import__("importlib").util.find_spec("distributed") is None,
+                    reason="dask.distributed is not installed (pip install '.[cluster]')")
+def test_samples_on_a_dask_cluster_equal_the_serial_run(case_file, tmp_path, capsys):
+    from distributed import LocalCluster
+
+    a, b = tmp_path / "a.csv", tmp_path / "b.csv"
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                      dashboard_address=None) as cluster:
+        code = cli.main(["run", str(case_file), "--model", "uniform", "--slip", "0:0.4:5",
+                         "--samples", "150", "-o", str(b), "--scheduler",
+                         cluster.scheduler_address])
+        assert code == 0, capsys.readouterr().err
+    code = cli.main(["run", str(case_file), "--model", "uniform", "--slip", "0:0.4:5",
+                     "--samples", "150", "-o", str(a)])
+    assert code == 0
+    capsys.readouterr()
+    assert a.read_text().splitlines()[1:] == b.read_text().splitlines()[1:]
