@@ -23,10 +23,8 @@ from __future__ import annotations
 
 import argparse
 import cProfile
-import math
 import pstats
 import sys
-import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
@@ -36,7 +34,7 @@ import trackcalc
 from trackcalc.models.batch import batch_sweep
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_sweep import Reference  # noqa: E402  (the brentq + quad reference)
+from bench_sweep import Reference, best_of  # noqa: E402  (the brentq + quad reference)
 
 NAMES = ["soil.K", "soil.c_a", "soil.delta", "soil.n", "soil.k_phi"]
 
@@ -50,15 +48,6 @@ def sample(case, n, seed=12):
     values = mean + sd * rng.standard_normal((n, mean.size))
     values[0] = mean
     return values
-
-
-def timed(fn, repeats):
-    best, out = math.inf, None
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        out = fn()
-        best = min(best, time.perf_counter() - t0)
-    return best, out
 
 
 def main(argv=None):
@@ -86,13 +75,13 @@ def main(argv=None):
             continue
         values = sample(case, n)
         reps = args.repeats if model == "trapezoidal" else 1
-        t_ser, b = timed(lambda m=model, v=values: batch_sweep(case, m, NAMES, v, slip), reps)
+        t_ser, b = best_of(lambda m=model, v=values: batch_sweep(case, m, NAMES, v, slip), reps)
 
         def pooled(m=model, v=values):
             with ProcessPoolExecutor(args.workers) as pool:
                 return batch_sweep(case, m, NAMES, v, slip, executor=pool)
 
-        t_par, bp = timed(pooled, reps)
+        t_par, bp = best_of(pooled, reps)
         same = all(np.array_equal(b.columns[c], bp.columns[c], equal_nan=True)
                    for c in b.columns) and b.errors == bp.errors
         results[model] = (t_ser, b)
@@ -108,7 +97,7 @@ def main(argv=None):
         ref = Reference(case)
         ri = np.linspace(case.run.slip_start, case.run.slip_stop, args.ref_slips)
         nt = case.vehicle.tracks
-        t_ref, pull = timed(lambda: nt * np.array([ref.trapezoidal(float(i)) for i in ri]),
+        t_ref, pull = best_of(lambda: nt * np.array([ref.trapezoidal(float(i)) for i in ri]),
                             args.repeats)
         per_ref = t_ref / ri.size
         per_pkg = t_ser / (b.values.shape[0] * slip.size)

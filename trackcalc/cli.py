@@ -561,10 +561,10 @@ def _with_file(exc: TrackcalcError, path) -> TrackcalcError:
     return type(exc)(text if text.startswith(str(path)) else f"{path}: {text}")
 
 
-def _add_report_targets(args, outputs: _Outputs) -> None:
-    """Check and reserve every ``-o`` of compare/fit-traction before any work."""
+def _add_report_targets(args, outputs: _Outputs, suffixes=_REPORT_SUFFIXES) -> None:
+    """Check and reserve every ``-o`` before any work; a plot needs matplotlib."""
     for out in args.output or []:
-        target = outputs.add("-o", out, suffixes=_REPORT_SUFFIXES)
+        target = outputs.add("-o", out, suffixes=suffixes)
         if target.suffix.lower() in (".png", ".pdf", ".svg"):
             import importlib.util
 
@@ -719,15 +719,7 @@ def _parse_one_slip(text: str) -> float:
 
 
 def _cmd_sensitivity(args, outputs: _Outputs) -> int:
-    for out in args.output or []:  # before any work: a bad -o costs nothing
-        target = outputs.add("-o", out, suffixes=_SENSITIVITY_SUFFIXES)
-        if target.suffix.lower() in (".png", ".pdf", ".svg"):
-            import importlib.util
-
-            if importlib.util.find_spec("matplotlib") is None:
-                raise CaseFileError(f"-o {target}: a plot needs matplotlib: pip install "
-                                    "matplotlib (or the notebooks extra, "
-                                    "pip install 'trackcalc[notebooks]')")
+    _add_report_targets(args, outputs, _SENSITIVITY_SUFFIXES)  # before any work
     slip = _parse_one_slip(args.slip)
     if args.model not in MODEL_NAMES:
         raise CaseFileError(f"--model: unknown model {args.model!r}; valid models: "

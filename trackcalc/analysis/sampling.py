@@ -20,7 +20,7 @@ from ..core.errors import InputError
 from ..core.parameters import parameter
 from ..models.case import Case
 
-__all__ = ["Samples", "sample_values", "MAX_REJECTED_FRACTION"]
+__all__ = ["Samples", "sample_values", "case_uncertainty", "MAX_REJECTED_FRACTION"]
 
 #: More rejected draws than this fraction means the ranges cut the
 #: distribution so much that it is no longer the one the case describes [-].
@@ -71,6 +71,14 @@ def _in_range(p, v):
     return ok
 
 
+def case_uncertainty(case: Case):
+    """The case's :class:`~trackcalc.models.case.Uncertainty`; an InputError if it has none."""
+    if not case.uncertainty:
+        raise InputError("the case gives no uncertainty: write a value as "
+                         "{ value = ..., sd = ... } in the case file (docs/case-file.md)")
+    return case.uncertainty
+
+
 def sample_values(case: Case, n: int, seed: int = 0) -> Samples:
     """``n`` draws of the case's uncertain values, truncated to their valid ranges.
 
@@ -106,10 +114,7 @@ def sample_values(case: Case, n: int, seed: int = 0) -> Samples:
     >>> s.values.shape, [round(float(v), 1) for v in s.values.std(axis=0) * (1e3, 1)]
     ((4000, 2), [2.0, 199.1])
     """
-    unc = case.uncertainty
-    if not unc:
-        raise InputError("the case gives no uncertainty: write a value as "
-                         "{ value = ..., sd = ... } in the case file (docs/case-file.md)")
+    unc = case_uncertainty(case)
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
         raise InputError(f"samples = {n!r} must be a whole number >= 1")
     names = tuple(unc.names)

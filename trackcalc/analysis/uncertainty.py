@@ -37,7 +37,7 @@ from ..models.batch import FLAT_CHUNK, NUMERIC_COLUMNS, batch_sweep
 from ..models.case import Case
 from ..models.results import check_slip
 from ..models.sweep import MODELS
-from .sampling import Samples, sample_values
+from .sampling import Samples, case_uncertainty, sample_values
 
 __all__ = ["Bands", "monte_carlo", "delta_method", "running_statistics", "STATISTICS",
            "DERIVED"]
@@ -265,10 +265,7 @@ def delta_method(case: Case, models=None, slip=None, *, executor=None) -> pd.Dat
     (15122, 213)
     """
     models = _models(case, models)
-    unc = case.uncertainty
-    if not unc:
-        raise InputError("the case gives no uncertainty: write a value as "
-                         "{ value = ..., sd = ... } in the case file (docs/case-file.md)")
+    unc = case_uncertainty(case)
     i = np.atleast_1d(check_slip(case.run.slip if slip is None else slip)).ravel()
     names = tuple(unc.names)
     mean = np.array([float(getattr(getattr(case, n.partition(".")[0]), n.partition(".")[2]))
