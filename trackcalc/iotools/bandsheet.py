@@ -18,7 +18,7 @@ import numpy as np
 from ..analysis.uncertainty import STATISTICS, Bands
 from ..core.styles import MODEL_DASHES, model_hex
 from ..core.version import __version__
-from .workbook import _CHART_COLS, _chart_grid, _page_setup, _scatter, _series
+from .sheetlayout import _CHART_COLS, _chart_grid, _page_setup, _scatter, _series
 
 __all__ = ["write_bands_sheet", "bands_csv_text", "BAND_COLUMNS"]
 

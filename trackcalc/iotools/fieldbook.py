@@ -45,16 +45,8 @@ from ..core.styles import CYCLE_HEX, model_hex
 from ..core.version import __version__
 from ..fitting.bevameter import _display
 from .atomic import write_atomic
-from .workbook import (
-    _LINE_HEIGHT,
-    _chart_grid,
-    _col,
-    _page_setup,
-    _scatter,
-    _series,
-    _value_format,
-    _wrapped_lines,
-)
+from .sheetlayout import _chart_grid, _col, _page_setup, _scatter, _series
+from .workbook import _LINE_HEIGHT, _value_format, _wrapped_lines
 
 __all__ = ["write_comparison_workbook", "write_traction_workbook", "write_comparison_csv",
            "CHART_POINTS", "PRINT_RECORDS"]

@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from ..core.errors import InputError
+from ..core.parameters import parameter
 from ..equations.soil import mohr_coulomb_shear_strength, rubber_friction_limit
 from ..fitting import FitResult, ShearFit, SinkageFit
 from .records import SinkageRecords
@@ -529,8 +530,6 @@ def format_bands(bands, first_order=None, slips=None) -> str:
         97.5 %, and the first-order sd), and per model the spread of the
         largest pull, the best efficiency and their slips
     """
-    from ..core.parameters import parameter
-
     unc = bands.case.uncertainty
     shown = []
     for name, sd in zip(unc.names, unc.sd, strict=True):

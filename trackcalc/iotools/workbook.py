@@ -66,6 +66,19 @@ from ..models.case import Case, make_run
 from ..models.results import internal_terms, track_internal_resistance
 from ..models.sweep import sweep
 from .atomic import write_atomic
+from .bandsheet import write_bands_sheet
+from .sheetlayout import (  # noqa: F401 - the layout helpers, also used by fieldbook
+    _CHART_COLS,
+    _CHART_ROWS,
+    _CHART_SIZE,
+    _axis_format,
+    _chart_grid,
+    _col,
+    _nice_axis,
+    _page_setup,
+    _scatter,
+    _series,
+)
 
 __all__ = [
     "write_workbook",
@@ -153,11 +166,6 @@ class Book:
 # ---------------------------------------------------------------------------
 # small helpers
 # ---------------------------------------------------------------------------
-
-def _col(index: int) -> str:
-    from openpyxl.utils import get_column_letter
-
-    return get_column_letter(index)
 
 
 def _param_value(case: Case, p):
@@ -265,37 +273,6 @@ def _fit_row_heights(ws, rows, cols):
                 if c.value is not None and c.alignment.vertical != "top":
                     c.alignment = Alignment(vertical="top", wrap_text=c.alignment.wrap_text,
                                             horizontal=c.alignment.horizontal)
-
-
-def _page_setup(ws, area, landscape=True, title_rows=None, title_cols=None, fit_width=1,
-                row_breaks=()):
-    """How a sheet prints: its print area, A4, fit to ``fit_width`` pages wide.
-
-    ``area`` is a range or a list of ranges (each range starts a page);
-    ``row_breaks`` are rows after which a new page starts.  The footer names the
-    sheet and the page.
-    """
-    from openpyxl.worksheet.page import PageMargins
-    from openpyxl.worksheet.pagebreak import Break
-    from openpyxl.worksheet.worksheet import Worksheet
-
-    ws.print_area = area
-    ws.page_setup.orientation = "landscape" if landscape else "portrait"
-    ws.page_setup.paperSize = Worksheet.PAPERSIZE_A4  # also for write-only sheets
-    ws.sheet_properties.pageSetUpPr.fitToPage = True
-    ws.page_setup.fitToWidth = fit_width
-    ws.page_setup.fitToHeight = 0
-    if title_rows:
-        ws.print_title_rows = title_rows
-    if title_cols:
-        ws.print_title_cols = title_cols
-    for r in row_breaks:
-        ws.row_breaks.append(Break(id=r))
-    ws.page_margins = PageMargins(left=0.5, right=0.5, top=0.6, bottom=0.6, header=0.3,
-                                  footer=0.3)
-    ws.oddFooter.left.text = "trackcalc calculation sheet"
-    ws.oddFooter.center.text = "&A"
-    ws.oddFooter.right.text = "page &P of &N"
 
 
 class _Writer:
@@ -1558,85 +1535,6 @@ def _write_results(w: _Writer, ws, case, frames, uniform_layout):
     return blocks
 
 
-def _nice_axis(lo: float, hi: float, ticks: int = 6):
-    """Axis bounds and major unit around the data ``[lo, hi]``: steps 1, 2, 2.5, 5 × 10^k.
-
-    The bounds are the data's, rounded out to whole steps, and include 0 when the
-    data do not start far from it.
-    """
-    lo, hi = float(lo), float(hi)
-    if lo > 0 and lo < 0.5 * hi:
-        lo = 0.0
-    if hi < 0 and hi > 0.5 * lo:
-        hi = 0.0
-    span = hi - lo
-    if span <= 0:
-        span = abs(hi) or 1.0
-        lo, hi = lo - 0.5 * span, hi + 0.5 * span
-        span = hi - lo
-    raw = span / ticks
-    mag = 10.0 ** math.floor(math.log10(raw))
-    step = next(m * mag for m in (1.0, 2.0, 2.5, 5.0, 10.0) if m * mag >= raw * (1 - 1e-9))
-    amin = math.floor(lo / step + 1e-9) * step
-    amax = math.ceil(hi / step - 1e-9) * step
-    return float(f"{amin:.12g}"), float(f"{amax:.12g}"), float(f"{step:.12g}")
-
-
-def _axis_format(step: float, percent=False) -> str:
-    """A tick-label format with the decimals that the major unit needs."""
-    if percent:
-        step *= 100.0
-    decimals = 0
-    while decimals < 6 and abs(step * 10 ** decimals - round(step * 10 ** decimals)) > 1e-9:
-        decimals += 1
-    return ("0" + ("." + "0" * decimals if decimals else "")) + ("%" if percent else "")
-
-
-def _scatter(title, y_title, xs, ys, y_percent=False):
-    """A scatter chart with lines, its axes fitted to the data ``xs``, ``ys``."""
-    from openpyxl.chart import ScatterChart
-
-    ch = ScatterChart()
-    ch.title = title
-    ch.height, ch.width = _CHART_SIZE
-    ch.x_axis.title = "slip i [%]"
-    ch.y_axis.title = y_title
-    ch.x_axis.delete = False
-    ch.y_axis.delete = False
-    ch.legend.position = "b"
-    for axis, data, pct in ((ch.x_axis, xs, True), (ch.y_axis, ys, y_percent)):
-        data = np.concatenate([np.asarray(d, dtype=float).ravel() for d in data])
-        data = data[np.isfinite(data)]
-        amin, amax, step = _nice_axis(data.min(), data.max()) if data.size else (0, 1, 0.2)
-        axis.scaling.min, axis.scaling.max, axis.majorUnit = amin, amax, step
-        axis.number_format = _axis_format(step, pct)
-    ch.x_axis.axPos = "b"
-    ch.x_axis.crosses = "min"  # the slip axis at the bottom, also below negative forces
-    return ch
-
-
-def _series(ws, col_y, col_x, first, last, title, colour, dash):
-    from openpyxl.chart import Reference, Series
-
-    xs = Reference(ws, min_col=col_x, min_row=first, max_row=last)
-    ys = Reference(ws, min_col=col_y, min_row=first, max_row=last)
-    s = Series(ys, xs, title=title)
-    s.marker.symbol = "none"
-    s.smooth = False
-    line = s.graphicalProperties.line
-    line.solidFill = colour
-    line.prstDash = dash
-    line.width = 28575  # 2.25 pt
-    return s
-
-
-#: Chart size (height, width) [cm], and the layout of the Charts sheet: two charts side
-#: by side, every chart row _CHART_ROWS rows high, two chart rows to a printed page.
-_CHART_SIZE = (9.0, 16.0)
-_CHART_COLS = 10  # columns of the default width per chart (16.9 cm)
-_CHART_ROWS = 19  # rows of the default height per chart row (10 cm)
-
-
 def _write_charts(ws_chart, ws_res, blocks):
     ws_chart["A1"] = ("Charts of the Results sheet, forces in kN (the uniform curves follow the "
                       "inputs live; the axes are set to the exported data)")
@@ -1672,23 +1570,6 @@ def _write_charts(ws_chart, ws_res, blocks):
     area, breaks = _chart_grid(ws_chart, charts)
     _page_setup(ws_chart, area, row_breaks=breaks)
     return charts
-
-
-def _chart_grid(ws, charts):
-    """Anchor ``charts`` on ``ws`` two to a row; return the print area and the page breaks.
-
-    Two chart rows to a page: a page break after every second one, a row above
-    the next chart (a chart anchored on the first row of a page draws its
-    frame on the page before).
-    """
-    for n, ch in enumerate(charts):
-        r = 3 + _CHART_ROWS * (n // 2)
-        c = 1 + _CHART_COLS * (n % 2)
-        ws.add_chart(ch, f"{_col(c)}{r}")
-    chart_rows = (len(charts) + 1) // 2
-    last_row = 2 + _CHART_ROWS * chart_rows
-    breaks = [1 + _CHART_ROWS * k for k in range(2, chart_rows, 2)]
-    return f"A1:{_col(2 * _CHART_COLS)}{last_row}", breaks
 
 
 def _data_format(column: str) -> str:
@@ -1951,8 +1832,6 @@ def write_workbook(case: Case, path, models=None, slip=None, node_slip=0.2, sink
     book = build_workbook(case, models=models, slip=slip, node_slip=node_slip, sinkage=sinkage,
                           results=results)
     if bands is not None:
-        from .bandsheet import write_bands_sheet  # the bands import the analysis layer
-
         wb = book.workbook
         write_bands_sheet(wb, bands)
         for name in ("Bands", "Bands chart"):  # before About, which stays last
