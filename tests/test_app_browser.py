@@ -233,10 +233,19 @@ def test_a_slider_moved_with_the_keyboard_changes_the_plot_image(page):
     page.wait_for_function(f"(before) => ({CANVAS_PRINT})() !== before", arg=before)
 
 
+_LINK_HREF = ("() => { const a = document.querySelector('a.trackcalc-download'); "
+              "return a ? a.getAttribute('href') : null; }")
+
+
 def test_export_is_a_download_that_openpyxl_opens(page, files):
     import openpyxl
 
+    # an earlier test's export may still show its link until the page marks it stale: wait
+    # for the link of this export (a data: URL of other bytes), not any visible link
+    before = page.evaluate(_LINK_HREF)
     page.locator(".trackcalc-app-export").click()
+    page.wait_for_function(f"(before) => {{ const h = ({_LINK_HREF})(); "
+                           "return h !== null && h !== before; }", arg=before, timeout=WAIT_MS)
     link = page.locator("a.trackcalc-download")
     link.wait_for(state="visible")
     assert link.get_attribute("download") == "start_case.xlsx"
