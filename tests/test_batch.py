@@ -17,6 +17,7 @@ are those of the serial batch bit for bit.
 
 from __future__ import annotations
 
+import dataclasses
 import importlib.util
 import multiprocessing
 import os
@@ -177,3 +178,84 @@ def test_dask_cluster_gives_the_serial_results_bit_for_bit():
                                      executor=executor), serial)
         assert_identical(batch_sweep(case, "rigid", NAMES[:1], [[0.02], [0.03]], SLIP[:3],
                                      executor=executor, chunk_size=1), serial_rigid)
+
+
+def checked_sets(n=60, seed=5):
+    """Sets that fail Case.replace's checks of single values and check_case's cross-checks."""
+    case = default_case()
+    rng = np.random.default_rng(seed)
+    names = ["soil.K", "soil.k_c", "soil.k_phi", "soil.delta", "vehicle.cg_ahead",
+             "track.wheel_spacing", "track.internal_loss", "soil.n"]
+    s, v, tr = case.soil, case.vehicle, case.track
+    values = np.tile([s.K, s.k_c, s.k_phi, s.delta, v.cg_ahead, tr.wheel_spacing,
+                      tr.internal_loss, s.n], (n, 1))
+    values *= rng.uniform(0.9, 1.1, values.shape)
+    values[1, 0] = -0.01  # K < 0: outside (0, inf)
+    values[2, 0] = 0.0  # K = 0: the open end of the range
+    values[3, 3] = 90.0  # delta = 90: the open upper end
+    values[4, 2] = -1e7  # k_phi making the modulus k_c/b + k_phi <= 0
+    values[5, 1], values[5, 2] = -0.4 * s.k_phi * tr.width, 0.4 * s.k_phi  # modulus 0
+    values[6, 4] = 0.75  # cg_ahead at half the contact: beyond it
+    values[7, 4] = -2.0  # far behind
+    values[8, 5] = 2.0 * tr.wheel_radius  # wheels touching
+    values[9, 6] = 1.0  # internal_loss = 1: the open upper end
+    values[10, 7] = -0.5  # n <= 0
+    values[11, 0] = np.nan  # not finite
+    values[12, 2] = np.inf
+    values[13, 1] = 1e308  # k_c/b overflows: the modulus is not finite
+    values[13, 2] = 1e308
+    values[14, 2] = 1.0  # a soil far too soft (load bearing)
+    values[15, 4] = 0.749999  # just inside
+    values[16, 6] = 0.0  # the closed lower end of internal_loss
+    return case, names, values
+
+
+@pytest.mark.parametrize("model", ["uniform", "trapezoidal"])
+def test_sets_checked_as_arrays_say_what_case_replace_says(model):
+    case, names, values = checked_sets()
+    b = batch_sweep(case, model, names, values, SLIP)
+    assert_matches_loop(b, case, model, names, values, SLIP)
+    assert set(b.errors) >= set(range(1, 15)) and 0 in set(np.flatnonzero(b.ok))
+    text = " ".join(b.errors.values())
+    for part in ("[soil] K = -0.01", "[soil] K = 0 ", "[soil] delta = 90", "must be > 0",
+                 "not a finite number", "centre of gravity beyond", "wheels too close",
+                 "[track] internal_loss = 1", "[soil] n = -0.5", "is not finite",
+                 "too soft for the load"):
+        assert part in text, part
+
+
+def test_sets_checked_one_by_one_where_a_key_is_not_a_number():
+    # a whole number (tracks) and the tilt go through Case.replace set by set
+    case = default_case()
+    values = np.array([[2.0, 0.02], [0.0, 0.03], [1.0, 0.025]])
+    names = ["vehicle.tracks", "soil.K"]
+    b = batch_sweep(case, "uniform", names, values, SLIP)
+    assert_matches_loop(b, case, "uniform", names, values, SLIP)
+    assert not b.ok.any()  # a float for tracks is refused, as Case.replace refuses it
+
+
+def test_a_check_that_does_not_depend_on_the_numbers():
+    # shear = "soil" on a soil without c, phi: every set refused, Case.replace's message
+    case = dataclasses.replace(default_case(), soil=dataclasses.replace(
+        default_case().soil, c=None, phi=None))
+    case = dataclasses.replace(case, track=dataclasses.replace(case.track, shear="soil"))
+    values = np.array([[0.02], [0.03]])
+    b = batch_sweep(case, "trapezoidal", ["soil.K"], values, SLIP)
+    assert_matches_loop(b, case, "trapezoidal", ["soil.K"], values, SLIP)
+    assert not b.ok.any() and "needs [soil] c" in b.errors[0]
+    b = batch_sweep(case, "trapezoidal", ["soil.c", "soil.phi"], [[2590.0, 31.1], [-1.0, 30]],
+                    SLIP)
+    assert_matches_loop(b, case, "trapezoidal", ["soil.c", "soil.phi"],
+                        np.array([[2590.0, 31.1], [-1.0, 30]]), SLIP)
+    assert b.ok.tolist() == [True, False]
+
+
+def test_only_refused_sets_go_through_case_replace(monkeypatch):
+    import trackcalc.models.batch as batch
+
+    case, names, values = checked_sets()
+    calls = []
+    real = batch._variant
+    monkeypatch.setattr(batch, "_variant", lambda c, k, row: calls.append(1) or real(c, k, row))
+    b = batch_sweep(case, "uniform", names, values, SLIP)
+    assert len(calls) == len(b.errors) and b.ok.sum() == len(values) - len(b.errors)

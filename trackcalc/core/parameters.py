@@ -173,6 +173,25 @@ class Parameter:
         hi = "inf" if self.hi is None else f"{self.hi:g}"
         return f"{left}{lo}, {hi}{right}"
 
+    def within(self, value):
+        """Whether a value (SI, degrees for angles) lies in the valid range :attr:`lo`, :attr:`hi`.
+
+        The range test of :meth:`convert`, for a number or an array of numbers
+        (then an array of bool) [-]; NaN is outside every bounded range.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> spec("soil")["K"].within(np.array([-1.0, 0.0, 0.025])).tolist()
+        [False, False, True]
+        """
+        ok = True
+        if self.lo is not None:
+            ok = ok & (value > self.lo if self.lo_open else value >= self.lo)
+        if self.hi is not None:
+            ok = ok & (value < self.hi if self.hi_open else value <= self.hi)
+        return ok
+
     @property
     def required(self) -> bool:
         """Whether a case must give this key (no default)."""
@@ -267,12 +286,7 @@ class Parameter:
             val = p.to_number(v, label, n=n)
         if not math.isfinite(val):
             raise InputError(f"{label} = {v!r} is not finite")
-        ok = True
-        if p.lo is not None:
-            ok &= val > p.lo if p.lo_open else val >= p.lo
-        if p.hi is not None:
-            ok &= val < p.hi if p.hi_open else val <= p.hi
-        if not ok:
+        if not p.within(val):
             shown = v if isinstance(v, str) else f"{val:g}"
             raise InputError(
                 f"{label} = {shown} is outside the valid range {p.range_text()} {p.unit}".rstrip()

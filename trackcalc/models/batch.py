@@ -28,8 +28,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..core.errors import InputError, SolverError
+from ..core.parameters import spec
 from ..equations.contact import graded_nodes, grading_levels
-from .case import Case
+from .case import Case, passes_cross_checks
 from .flat import flat_points
 from .results import check_slip
 from .sweep import MODELS, result_columns, solve_model
@@ -126,21 +127,116 @@ def _solve_sets(case: Case, model: str, names, values, slip, sinkage):
     return columns, ok, errors
 
 
-def _stacked(case: Case, variants, fields, m):
-    """One case whose varied values are arrays, one value per (set, slip) point."""
-    changes = {}
-    for table, keys in fields.items():
-        changes[table] = dataclasses.replace(getattr(case, table), **{
-            key: np.repeat(np.array([getattr(getattr(v, table), key) for v in variants]), m)
-            for key in keys})
-    return dataclasses.replace(case, **changes)
+def _stacked(case: Case, arrays, rows, m):
+    """One case whose varied values are arrays, one value per (set, slip) point.
+
+    ``arrays`` maps ``(table, key)`` to one value per set; ``rows`` picks
+    the sets, each repeated for its ``m`` slips.
+    """
+    changes: dict = {}
+    for (table, key), col in arrays.items():
+        changes.setdefault(table, {})[key] = np.repeat(col[rows], m)
+    return dataclasses.replace(case, **{table: dataclasses.replace(getattr(case, table), **kv)
+                                        for table, kv in changes.items()})
+
+
+def _array_fields(case: Case, names):
+    """The varied keys as ``(table, key, Parameter)``, if the sets can be checked as arrays.
+
+    That is, every key a number of the soil, vehicle or track table (not a
+    whole number, a choice, a text or the tilt), each once.  Else None: the
+    sets go through :meth:`Case.replace` one by one.
+    """
+    out = []
+    for name in names:
+        table, _, key = name.partition(".")
+        if table not in ("soil", "vehicle", "track") or key not in spec(table) \
+                or key not in vars(getattr(case, table)) or (table, key) in [f[:2] for f in out]:
+            return None
+        p = spec(table)[key]
+        if p.kind in ("int", "str", "choice", "tilt"):
+            return None
+        out.append((table, key, p))
+    return out
+
+
+def _checked_sets(case: Case, names, values):
+    """The sets' values as arrays, the sets :meth:`Case.replace` accepts, and why the others not.
+
+    Returns ``(arrays, fine, errors)``: ``arrays`` maps ``(table, key)`` to
+    the value of each set (SI, as :meth:`Case.replace` stores it), ``fine``
+    the sets that pass, ``errors`` set index -> :meth:`Case.replace`'s
+    message.  Where the keys allow it (:func:`_array_fields`), the values
+    are checked as arrays, against the registry's ranges
+    (:meth:`Parameter.within <trackcalc.core.parameters.Parameter.within>`)
+    and :func:`~trackcalc.models.case.check_case`'s cross-checks
+    (:func:`~trackcalc.models.case.passes_cross_checks`); only a set that
+    fails them goes through :meth:`Case.replace`, which gives its message.
+    Else every set goes through :meth:`Case.replace`.
+    """
+    keys = case_keys(names)
+    n = values.shape[0]
+    errors = {}
+    fields = _array_fields(case, names)
+    if fields is None:
+        variants = {}
+        for k in range(n):
+            try:
+                variants[k] = _variant(case, keys, values[k])
+            except InputError as exc:
+                errors[k] = str(exc)
+        fine = np.zeros(n, dtype=bool)
+        fine[list(variants)] = True
+        wanted: dict = {}
+        for name in names:
+            table, _, key = name.partition(".")
+            if table in ("soil", "vehicle", "track") and key in vars(getattr(case, table)):
+                wanted[table, key] = None
+        first = next(iter(variants.values()), case)
+        arrays = {(t, key): np.array([getattr(getattr(variants.get(k, first), t), key)
+                                      for k in range(n)]) for t, key in wanted}
+        return arrays, fine, errors
+    arrays = {(t, key): values[:, j] for j, (t, key, _) in enumerate(fields)}
+    fine = np.ones(n, dtype=bool)
+    for j, (_, _, p) in enumerate(fields):
+        fine &= np.isfinite(values[:, j]) & p.within(values[:, j])
+    try:
+        stack = _stacked(case, arrays, slice(None), 1)
+        fine &= passes_cross_checks(stack.soil, stack.vehicle, stack.track)
+    except InputError:  # a check that does not depend on the numbers: every set says why
+        fine[:] = False
+    for k in np.flatnonzero(~fine).tolist():
+        try:
+            _variant(case, keys, values[k])
+        except InputError as exc:
+            errors[k] = str(exc)
+        else:  # the arrays' checks are never looser than Case.replace's, at most stricter
+            fine[k] = True
+    return arrays, fine, errors
+
+
+def _store_block(columns, cols, rows, good, n, m):
+    """Put a block's numeric columns, ``(len(rows) * m,)`` each, into the ``(n, m)`` arrays."""
+    every = bool(good.all())
+    keep = rows if every else rows[good]
+    for name, v in cols.items():
+        v = np.asarray(v)
+        if v.dtype == bool or name not in columns and not np.issubdtype(v.dtype, np.number):
+            continue
+        if name not in columns:
+            columns[name] = np.full((n, m), np.nan)
+        v = v.reshape(rows.size, m)
+        columns[name][keep] = v if every else v[good]
 
 
 def _solve_flat(case: Case, model: str, names, values, slip, sinkage):
     """The uniform and trapezoidal models for many sets at once, vectorised over sets.
 
-    Each set is checked as the serial loop checks it (:meth:`Case.replace`,
-    :func:`~trackcalc.models.validity.check_load_bearing`, same messages);
+    Each set is checked as the serial loop checks it, with its messages
+    (:func:`_checked_sets`: the registry's ranges and
+    :func:`~trackcalc.models.case.check_case`'s cross-checks as arrays,
+    :meth:`Case.replace` for a set that fails them;
+    :func:`~trackcalc.models.validity.check_load_bearing`);
     the sets that pass are grouped by the grading level of their nodes
     (which depends on L/K) and solved in blocks of :data:`FLAT_CHUNK` sets
     by :func:`~trackcalc.models.flat.flat_points`, every (set, slip) point
@@ -152,31 +248,22 @@ def _solve_flat(case: Case, model: str, names, values, slip, sinkage):
     n, m = values.shape[0], slip.size
     columns: dict = {}
     ok = np.zeros(n, dtype=bool)
-    errors = {}
-    fields: dict = {}
-    for name in names:
-        table, _, key = name.partition(".")
-        fields.setdefault(table, []).append(key)
-    fields = {t: [k for k in ks if k in vars(getattr(case, t))] for t, ks in fields.items()
-              if t in ("soil", "vehicle", "track")}
-    variants = {}
-    for k in range(n):
-        try:
-            variants[k] = _variant(case, keys, values[k])
-        except InputError as exc:
-            errors[k] = str(exc)
-    built = np.array(sorted(variants), dtype=int)
+    arrays, fine, errors = _checked_sets(case, names, values)
+    built = np.flatnonzero(fine)
     if built.size:  # the load bearing of every set at once; the refused ones say why
-        carried = np.broadcast_to(carries_load(_stacked(case, [variants[k] for k in built],
-                                                        fields, 1)), built.shape)
-        for k in built[~carried]:
+        stack = _stacked(case, arrays, built, 1)
+        carried = np.broadcast_to(carries_load(stack), built.shape)
+        for k in built[~carried].tolist():
             try:
-                check_load_bearing(variants[k])
+                check_load_bearing(_variant(case, keys, values[k]))
             except InputError as exc:
-                errors[int(k)] = str(exc)
-                del variants[int(k)]
-    members = np.array(sorted(variants), dtype=int)
-    ratio = np.array([variants[k].track.contact_length / variants[k].soil.K for k in members])
+                errors[k] = str(exc)
+                fine[k] = False
+        ratio = np.broadcast_to(np.asarray(stack.track.contact_length / stack.soil.K,
+                                           dtype=float), built.shape)[fine[built]]
+    else:
+        ratio = np.zeros(0)
+    members = np.flatnonzero(fine)
     # blocks of FLAT_CHUNK consecutive sets, then one group per grading level in each:
     # the same groups however an executor cuts the batch into chunks (bit for bit)
     groups: dict = {}
@@ -188,21 +275,18 @@ def _solve_flat(case: Case, model: str, names, values, slip, sinkage):
         if level not in nodes:
             nodes[level] = graded_nodes(level)
         t, w = nodes[level]
-        group = [variants[k] for k in block]
-        stack = _stacked(case, group, fields, m)
-        ip = np.tile(slip, len(block))
+        rows = np.array(block)
+        stack = _stacked(case, arrays, rows, m)
+        ip = np.tile(slip, rows.size)
         try:
             out, failed = flat_points(stack, model, ip, t, w)
         except (InputError, SolverError):
             redo.extend(block)
             continue
         r = np.asarray(stack.track.wheel_radius)
-        bad = (failed | ~(out["max_sinkage"] < r)).reshape(len(block), m).any(axis=1)
-        cols = result_columns(stack, out, ip)
-        rows = np.array(block)
+        bad = (failed | ~(out["max_sinkage"] < r)).reshape(rows.size, m).any(axis=1)
         good = ~bad
-        _store(columns, {c: np.asarray(v).reshape(len(block), m)[good]
-                         for c, v in cols.items()}, rows[good], n, m)
+        _store_block(columns, result_columns(stack, out, ip), rows, good, n, m)
         ok[rows[good]] = True
         redo.extend(rows[bad].tolist())
     for k in sorted(redo):  # the serial loop says why (or solves it after all)

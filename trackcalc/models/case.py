@@ -19,7 +19,7 @@ from ..core.parameters import MODEL_NAMES, spec
 from ..equations.soil import bekker_modulus, mohr_coulomb_shear_strength, rubber_friction_limit
 
 __all__ = ["Soil", "Vehicle", "Track", "Run", "Case", "Uncertainty", "ShearLaw", "track_shear",
-           "check_case",
+           "check_case", "passes_cross_checks",
            "make_run", "MAX_SLIPS"]
 
 #: Most slips one sweep computes (10,001: a step of 1e-4 over the whole range).
@@ -480,25 +480,59 @@ def check_case(soil: Soil, vehicle: Vehicle, track: Track) -> None:
             "[track] internal_resistance_rule = 'wong' needs [vehicle] speed (the travel speed, "
             f"valid range {p.range_text()} {p.unit}, e.g. \"12 km/h\"), which the case does "
             "not give")
-    with np.errstate(over="ignore", invalid="ignore"):
-        k = float(bekker_modulus(soil.k_c, soil.k_phi, track.width, check=False))
-    if not np.isfinite(k):
+    k, finite, positive, wheels, inside = _cross_checks(soil, vehicle, track)
+    k = float(k)
+    if not finite:
         raise InputError(
             f"[soil] k_c/width + k_phi = {k:g} N/m^(n+2) is not a finite number "
             f"(k_c = {soil.k_c:g}, k_phi = {soil.k_phi:g}, width = {track.width:g} m)")
-    if k <= 0:
+    if not positive:
         raise InputError(
             f"[soil] k_c/width + k_phi = {k:g} N/m^(n+2) must be > 0 "
             f"(k_c = {soil.k_c:g}, k_phi = {soil.k_phi:g}, width = {track.width:g} m)")
-    if track.wheel_spacing <= 2.0 * track.wheel_radius:
+    if not wheels:
         raise InputError(
             f"[track] wheel_spacing = {track.wheel_spacing:g} m puts the wheels too close: it "
             f"must exceed the wheel diameter 2 x wheel_radius = {2.0 * track.wheel_radius:g} m")
     half = 0.5 * track.contact_length
-    if not -half < vehicle.cg_ahead < half:
+    if not inside:
         raise InputError(
             f"[vehicle] cg_ahead = {vehicle.cg_ahead:g} m puts the centre of gravity beyond "
             f"the contact: valid range (-{half:g}, {half:g}) m (half the contact length)")
+
+
+def _cross_checks(soil: Soil, vehicle: Vehicle, track: Track):
+    """The Bekker modulus and :func:`check_case`'s numeric tests, each True where it passes.
+
+    ``(k, finite, positive, wheels, inside)``: the modulus ``k_c/b + k_phi``
+    [N/m^(n+2)], whether it is finite and > 0, whether the wheels do not
+    overlap and whether the centre of gravity lies within the contact; arrays
+    for tables whose values are arrays (:func:`passes_cross_checks`).
+    """
+    with np.errstate(over="ignore", invalid="ignore"):
+        k = bekker_modulus(soil.k_c, soil.k_phi, track.width, check=False)
+        finite = np.isfinite(k)
+        positive = k > 0
+    wheels = np.logical_not(track.wheel_spacing <= 2.0 * track.wheel_radius)
+    half = 0.5 * track.contact_length
+    cg = vehicle.cg_ahead
+    inside = (-half < cg) & (cg < half)
+    return k, finite, positive, wheels, inside
+
+
+def passes_cross_checks(soil: Soil, vehicle: Vehicle, track: Track):
+    """Whether :func:`check_case` accepts tables whose values may be arrays (one per set).
+
+    An array of bool (or a bool) [-]: the sets :func:`check_case` would let
+    through; it raises, with the message, only for one set at a time.  The
+    checks that do not depend on the numbers (the shear law's ``c`` and
+    ``phi``, Wong's speed) raise here as there.
+    """
+    track_shear(soil, track)
+    if track.internal_resistance_rule == "wong" and vehicle.speed is None:
+        check_case(soil, vehicle, track)  # raises, with its message
+    _, finite, positive, wheels, inside = _cross_checks(soil, vehicle, track)
+    return finite & positive & wheels & inside
 
 
 def make_run(models, start, stop, num, where: str = "", label: str = "[run] slip.") -> Run:
