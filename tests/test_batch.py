@@ -140,12 +140,12 @@ def assert_identical(a, b):
 
 def test_process_pool_gives_the_serial_results_bit_for_bit():
     case = default_case()
-    values = random_sets(150, seed=7)
+    values = random_sets(1200, seed=7)  # three blocks of FLAT_CHUNK sets and a part
     wheeled = random_sets(3, seed=3)[:, :3]
     wheeled[:, 0] = [0.02, 0.03, -0.01]  # one refused by Case.replace
     with ProcessPoolExecutor(max_workers=2,
                              mp_context=multiprocessing.get_context("spawn")) as pool:
-        for chunk in (None, 50):  # rounded up to whole blocks of sets (128)
+        for chunk in (None, 50):  # rounded up to whole blocks of sets (FLAT_CHUNK)
             par = batch_sweep(case, "trapezoidal", NAMES, values, SLIP, executor=pool,
                               chunk_size=chunk)
             assert_identical(par, batch_sweep(case, "trapezoidal", NAMES, values, SLIP))

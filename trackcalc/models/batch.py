@@ -86,8 +86,8 @@ def case_keys(names):
     return out
 
 
-#: Sets solved together by the vectorised flat models (about 8,000 points at 61 slips).
-FLAT_CHUNK = 128
+#: Sets solved together by the vectorised flat models (about 31,000 points at 61 slips).
+FLAT_CHUNK = 512
 
 
 def _variant(case: Case, keys, row):
