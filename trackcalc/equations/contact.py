@@ -306,11 +306,22 @@ def _node_sum(*factors):
 
     Factors constant along the node axis (scalars, a trailing axis of length
     1) multiply the sum; the others are contracted by ``numpy.einsum``
-    without forming their broadcast product.
+    without forming their broadcast product.  Where all but the largest of
+    them are small (weights, a pressure basis against the shear factor of
+    many points), their product is formed first: a contraction of two
+    operands, much faster than one of three.
     """
     const, varying = [], []
     for f in factors:
         (varying if f.ndim and f.shape[-1] > 1 else const).append(f)
+    if len(varying) > 2:
+        big = max(range(len(varying)), key=lambda k: varying[k].size)
+        rest = varying[:big] + varying[big + 1:]
+        if np.prod(np.broadcast_shapes(*(f.shape for f in rest))) < varying[big].size:
+            small = rest[0]
+            for f in rest[1:]:
+                small = small * f
+            varying = [varying[big], small]
     if varying:
         ops = np.broadcast_arrays(*varying) if len(varying) > 1 else varying
         total = np.einsum(",".join(["...n"] * len(ops)) + "->...", *ops)
