@@ -94,12 +94,18 @@ def _variant(case: Case, keys, row):
     return case.replace(**dict(zip(keys, (float(v) for v in row), strict=True)))
 
 
-def _store(columns, cols, rows, n, m):
-    """Put a set's (or a block of sets') numeric columns into the ``(n, m)`` arrays."""
+def _numeric(cols, columns):
+    """The numeric columns of ``cols`` (flags and text left out), as arrays."""
     for name, v in cols.items():
         v = np.asarray(v)
         if v.dtype == bool or name not in columns and not np.issubdtype(v.dtype, np.number):
             continue
+        yield name, v
+
+
+def _store(columns, cols, rows, n, m):
+    """Put a set's (or a block of sets') numeric columns into the ``(n, m)`` arrays."""
+    for name, v in _numeric(cols, columns):
         if name not in columns:
             columns[name] = np.full((n, m), np.nan)
         columns[name][rows] = v
@@ -218,15 +224,11 @@ def _checked_sets(case: Case, names, values):
 def _store_block(columns, cols, rows, good, n, m):
     """Put a block's numeric columns, ``(len(rows) * m,)`` each, into the ``(n, m)`` arrays."""
     every = bool(good.all())
-    keep = rows if every else rows[good]
-    for name, v in cols.items():
-        v = np.asarray(v)
-        if v.dtype == bool or name not in columns and not np.issubdtype(v.dtype, np.number):
-            continue
-        if name not in columns:
-            columns[name] = np.full((n, m), np.nan)
+    block = {}
+    for name, v in _numeric(cols, columns):
         v = v.reshape(rows.size, m)
-        columns[name][keep] = v if every else v[good]
+        block[name] = v if every else v[good]
+    _store(columns, block, rows if every else rows[good], n, m)
 
 
 def _solve_flat(case: Case, model: str, names, values, slip, sinkage):
