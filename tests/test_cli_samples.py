@@ -127,3 +127,29 @@ def test_samples_on_a_dask_cluster_equal_the_serial_run(case_file, tmp_path, cap
     assert code == 0
     capsys.readouterr()
     assert a.read_text().splitlines()[1:] == b.read_text().splitlines()[1:]
+
+
+def test_a_workbook_carries_the_uncertainty_back(case_file, tmp_path, capsys):
+    """The Uncertainty sheet holds each sd and the correlations; `trackcalc run book.xlsx
+    --samples` samples the same distribution (openpyxl writes 16 significant digits, so
+    an sd comes back to 1e-15, not bit for bit)."""
+    import openpyxl
+
+    book = tmp_path / "book.xlsx"
+    assert cli.main(["run", str(case_file), "--model", "uniform", "-o", str(book)]) == 0
+    capsys.readouterr()
+    assert "Uncertainty" in openpyxl.load_workbook(book).sheetnames
+    start, back = load_case(case_file).uncertainty, load_case(book).uncertainty
+    assert back.names == start.names and back.correlation == start.correlation
+    np.testing.assert_allclose(back.sd, start.sd, rtol=1e-15)
+    csv = tmp_path / "b.csv"
+    assert cli.main(["run", str(book), "--samples", "50", "--slip", "0:0.2:3", "-o",
+                     str(csv)]) == 0
+    assert "Monte Carlo: 50 samples" in capsys.readouterr().out
+    # an sd whose key has no value on the Inputs sheet is refused by name
+    wb = openpyxl.load_workbook(book)
+    wb["Uncertainty"]["A4"] = "vehicle.speed"  # optional, not given in this case
+    wb.save(book)
+    assert cli.main(["run", str(book)]) == 2
+    err = capsys.readouterr().err
+    assert "vehicle.speed (cell Uncertainty!B4) has an sd but no value" in err

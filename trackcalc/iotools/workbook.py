@@ -489,6 +489,48 @@ def _write_inputs(w: _Writer, ws, case: Case, node_slip):
     _page_setup(ws, f"A1:H{last}", title_rows=f"{hrow}:{hrow}")
 
 
+#: The sheet of a case's uncertain inputs (standard deviations, correlations).
+UNCERTAINTY_SHEET = "Uncertainty"
+
+
+def _write_uncertainty(w: _Writer, ws, case: Case):
+    """The Uncertainty sheet: each uncertain key's sd, then the correlations that are not 0.
+
+    The means are the values on the Inputs sheet.
+    :func:`trackcalc.iotools.workbook_reader.read_workbook` reads both tables back, so
+    that ``trackcalc run book.xlsx --samples N`` samples the same distribution as the case
+    file did.
+    """
+    unc = case.uncertainty
+    w.title(ws, "trackcalc — uncertain inputs",
+            "Standard deviations of some inputs (their means are the values on the Inputs "
+            "sheet) and their correlations; trackcalc run <this file> --samples N samples them "
+            "(a correlated normal, truncated to each key's valid range).")
+    row = 3
+    for j, h in enumerate(("key", "sd", "unit"), start=1):
+        w.header(ws, row, j, h)
+    units = {f"{p.table}.{p.key}": p.si_unit for p in PARAMETERS}
+    for name, sd in zip(unc.names, unc.sd, strict=True):
+        row += 1
+        ws.cell(row=row, column=1, value=name)
+        c = ws.cell(row=row, column=2, value=float(sd))
+        c.style = "Input"
+        c.number_format = _value_format(float(sd))
+        ws.cell(row=row, column=3, value=units.get(name, ""))
+    row += 2
+    for j, h in enumerate(("pair", "correlation"), start=1):
+        w.header(ws, row, j, h)
+    for pair, rho in unc.pairs().items():
+        row += 1
+        ws.cell(row=row, column=1, value=pair)
+        c = ws.cell(row=row, column=2, value=float(rho))
+        c.style = "Input"
+        c.number_format = "0.000000"
+    for col, width in zip("ABC", (34, 16, 14), strict=True):
+        ws.column_dimensions[col].width = width
+    _page_setup(ws, f"A1:C{row}", landscape=False)
+
+
 #: Formula of Wong's internal resistance per track (docs/model.md, D32): the
 #: vehicle's mass in tonnes times (222 + 3 V[km/h]) N, over the tracks; 0 with the
 #: chapter's fraction, which the sheets apply to F_t themselves.
@@ -1611,6 +1653,9 @@ _SHEET_DOC = {
                 "trackcalc's values; under each table its forces in kN, the charts' data",
                 "eqs. 4.29, 4.33–4.35"),
     "Charts": ("forces [kN] and tractive efficiency against slip (native scatter charts)", "—"),
+    "Uncertainty": ("standard deviations and correlations of the uncertain inputs (their "
+                    "means on Inputs), read back by trackcalc run <this file> --samples N",
+                    "—"),
     "Uniform": ("uniform pressure, closed form as live formulas",
                 "2.1, 4.1–4.3, 4.9 (closed form, D2), 4.30, 4.32 (D3), §4.6, 4.29, 4.33–4.35"),
     "Trapezoidal": ("straight-line pressure with weight transfer, node by node at the node "
@@ -1749,9 +1794,13 @@ def build_workbook(case: Case, models=None, slip=None, node_slip=0.2, sinkage=No
     ws_in = wb.active
     ws_in.title = "Inputs"
     _write_inputs(w, ws_in, case, node_slip)
+    sheets = ["Inputs"]
+    if case.uncertainty:
+        _write_uncertainty(w, wb.create_sheet(UNCERTAINTY_SHEET), case)
+        sheets.append(UNCERTAINTY_SHEET)
     ws_res = wb.create_sheet("Results")
     ws_chart = wb.create_sheet("Charts")
-    sheets = ["Inputs", "Results", "Charts"]
+    sheets += ["Results", "Charts"]
     uniform_layout = None
     if "uniform" in frames:
         ws_u = wb.create_sheet("Uniform")

@@ -21,7 +21,7 @@ from ..core.errors import CaseFileError
 from ..core.parameters import PARAMETERS
 from ..models.case import Case
 from .casefile import parse_case
-from .workbook import FORMAT_MARKER, check_node_slip
+from .workbook import FORMAT_MARKER, UNCERTAINTY_SHEET, check_node_slip
 
 __all__ = ["read_workbook", "read_case_from_workbook", "WorkbookInputs", "MAX_WORKBOOK_BYTES"]
 
@@ -175,11 +175,44 @@ def read_workbook(path) -> WorkbookInputs:
                 raw["run"][name] = v
             continue
         raw[table][name] = v
+    _read_uncertainty(p, wb, raw)
     try:
         case = parse_case(raw, origin=str(p))
     except CaseFileError as exc:
         raise CaseFileError(_cell_message(str(exc), cells)) from None
     return WorkbookInputs(case=case, node_slip=node_slip)
+
+
+def _read_uncertainty(p, book, raw) -> None:
+    """The Uncertainty sheet's sds and correlations, into ``raw`` as a case file gives them.
+
+    Each ``key | sd`` row makes the Inputs value ``{value, sd}``; each ``pair |
+    correlation`` row goes into ``raw["correlation"]``; :func:`parse_case` checks
+    them as it checks a case file's.
+    """
+    if UNCERTAINTY_SHEET not in book.sheetnames:
+        return
+    ws = book[UNCERTAINTY_SHEET]
+    mode = None
+    for r in range(1, ws.max_row + 1):
+        a, b = ws.cell(row=r, column=1).value, ws.cell(row=r, column=2).value
+        if a == "key" and b == "sd":
+            mode = "sd"
+            continue
+        if a == "pair" and b == "correlation":
+            mode = "correlation"
+            continue
+        if mode is None or not isinstance(a, str) or not a.strip() or b is None:
+            continue
+        where = f"{UNCERTAINTY_SHEET}!{ws.cell(row=r, column=2).coordinate}"
+        if mode == "sd":
+            table, _, key = a.strip().partition(".")
+            if table not in ("soil", "vehicle", "track") or key not in raw[table]:
+                raise CaseFileError(f"{p}: {a.strip()} (cell {where}) has an sd but no value "
+                                    "on the Inputs sheet")
+            raw[table][key] = {"value": raw[table][key], "sd": b}
+        else:
+            raw.setdefault("correlation", {})[a.strip()] = b
 
 
 def read_case_from_workbook(path) -> Case:
