@@ -45,7 +45,6 @@ import json
 import os
 import platform
 import shutil
-import signal
 import socket
 import statistics
 import subprocess
@@ -54,6 +53,9 @@ import tempfile
 import time
 import urllib.request
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+from app_process import stop_server  # noqa: E402 - the one stop routine, shared with the tests
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = {
@@ -207,20 +209,6 @@ def start_server(kind: str, folder: Path, notebook: str, port: int):
         stop_server(proc)
         raise
     return proc, url
-
-
-def stop_server(proc: subprocess.Popen) -> None:
-    if proc.poll() is None:
-        proc.send_signal(signal.SIGTERM)
-        try:
-            proc.wait(20)
-        except subprocess.TimeoutExpired:
-            pass
-    try:
-        os.killpg(proc.pid, signal.SIGKILL)
-    except (ProcessLookupError, PermissionError):
-        pass
-    proc.wait(5)
 
 
 def run_all(page, kind: str, timeout_ms: float) -> None:

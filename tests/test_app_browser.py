@@ -21,7 +21,6 @@ import importlib.util
 import os
 import queue
 import shutil
-import signal
 import subprocess
 import sys
 import threading
@@ -29,6 +28,7 @@ import time
 from pathlib import Path
 
 import pytest
+from app_process import stop_server  # the tests folder is on sys.path
 
 import trackcalc
 
@@ -134,19 +134,7 @@ def server(requirements, files):
         assert url == f"http://127.0.0.1:{port}/", "".join(log)
         yield {"url": url, "log": log}
     finally:
-        # SIGTERM: trackcalc app stops Voilà, which shuts its kernel down; then make sure
-        # nothing of the process group is left
-        if proc.poll() is None:
-            proc.send_signal(signal.SIGTERM)
-            try:
-                proc.wait(20)
-            except subprocess.TimeoutExpired:
-                pass
-        try:
-            os.killpg(proc.pid, signal.SIGKILL)
-        except (ProcessLookupError, PermissionError):
-            pass
-        proc.wait(5)
+        stop_server(proc)  # Voilà and its kernel, and nothing of the process group left
         proc.stdout.close()
 
 
