@@ -52,7 +52,7 @@ from ..iotools.load import load_case
 from ..iotools.workbook import build_workbook
 from ..iotools.workbook_reader import read_workbook
 from ..models import Case, contact_profile
-from .widgets import ModelExplorer
+from .widgets import ModelExplorer, _button
 
 __all__ = ["ENV_CASE", "NOTEBOOK", "INSTALL_HINT", "DEFAULT_PORT", "MODEL_LABELS",
            "TrackcalcApp", "build_app", "read_case_upload", "node_table_html",
@@ -357,11 +357,10 @@ class TrackcalcApp(widgets.VBox):
                                    layout=widgets.Layout(width="auto", margin="0 1.5em 0 0"))
             box.add_class(f"trackcalc-model-{m}")
             self.model_boxes[m] = box
-        self.export_button = widgets.Button(
-            description="Export to Excel", icon="file-excel-o", button_style="success",
-            tooltip="The calculation workbook of the case and models on screen",
-            layout=widgets.Layout(width="14em"))
-        self.export_button.add_class("trackcalc-app-export")
+        self.export_button = _button(
+            "Export to Excel", "trackcalc-app-export",
+            "The calculation workbook of the case and models on screen", icon="file-excel-o",
+            width="14em", button_style="success")
         self.download = widgets.HTML()
 
         self.node_model = widgets.Dropdown(description="model", layout=widgets.Layout(

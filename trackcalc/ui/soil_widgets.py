@@ -46,6 +46,7 @@ from .widgets import (
     _MIME_TOML,
     _MIME_XLSX,
     ValueSlider,
+    _button,
     _Explorer,
     _label_width,
     _LiveFigure,
@@ -208,25 +209,20 @@ class SoilCurveExplorer(_Explorer):
             slider.continuous_update = continuous_update
         self.status = widgets.HTML()
         self.status.add_class("trackcalc-status")
-        self.reset_button = widgets.Button(description="Reset",
-                                           tooltip="Set every slider back to its start",
-                                           layout=widgets.Layout(width="auto"))
-        self.reset_button.add_class("trackcalc-reset")
+        self.reset_button = _button("Reset", "trackcalc-reset",
+                                    "Set every slider back to its start")
         self.export_path = widgets.Text(
             value=export_name, description="export as",
             tooltip="File name (or path) without suffix; an existing file is never replaced",
             style={"description_width": "5.5em"}, layout=widgets.Layout(width="24em"))
         self.export_path.add_class("trackcalc-export-name")
-        self.export_toml_button = widgets.Button(
-            description="Export case file (TOML)", icon="file-text-o",
-            tooltip="Write a case file with this soil (the case's vehicle, track and run)",
-            layout=widgets.Layout(width="auto"))
-        self.export_toml_button.add_class("trackcalc-export-toml")
-        self.export_button = widgets.Button(
-            description="Export to Excel", icon="file-excel-o",
-            tooltip="Write the calculation workbook of the case with this soil",
-            layout=widgets.Layout(width="auto"))
-        self.export_button.add_class("trackcalc-export")
+        self.export_toml_button = _button(
+            "Export case file (TOML)", "trackcalc-export-toml",
+            "Write a case file with this soil (the case's vehicle, track and run)",
+            icon="file-text-o")
+        self.export_button = _button(
+            "Export to Excel", "trackcalc-export",
+            "Write the calculation workbook of the case with this soil", icon="file-excel-o")
         self._start_machinery(export_name)
         self._build_figure()
         self.reset_button.on_click(lambda _button: self._guarded(self.reset))

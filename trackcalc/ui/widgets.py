@@ -841,6 +841,19 @@ _PANEL_WIDTH, _STRESS_HEIGHT = 7.2, 2.3
 _PANEL_TITLE_SIZE = 9.5
 
 
+def _button(description: str, css_class: str, tooltip: str, icon: str = "",
+            width: str = "auto", **kwargs):
+    """A button of the explorers and the app, with its CSS class (the browser tests find it).
+
+    >>> _button("Reset", "trackcalc-reset", "Set every slider back").description
+    'Reset'
+    """
+    b = widgets.Button(description=description, icon=icon, tooltip=tooltip,
+                       layout=widgets.Layout(width=width), **kwargs)
+    b.add_class(css_class)
+    return b
+
+
 def _label_width(descriptions) -> str:
     """A CSS width that shows the longest description in full.
 
@@ -1047,20 +1060,16 @@ class ModelExplorer(_Explorer):
         self.slip_slider = self.slip_control.slider
         self.status = widgets.HTML()
         self.status.add_class("trackcalc-status")
-        self.reset_button = widgets.Button(description="Reset to the case",
-                                           tooltip="Set every control back to the starting case",
-                                           layout=widgets.Layout(width="auto"))
-        self.reset_button.add_class("trackcalc-reset")
+        self.reset_button = _button("Reset to the case", "trackcalc-reset",
+                                    "Set every control back to the starting case")
         self.export_path = widgets.Text(
             value=f"{export_name}.xlsx", description="workbook",
             tooltip="File name (or path) of the workbook; an existing file is never replaced",
             style={"description_width": "5em"}, layout=widgets.Layout(width="28em"))
         self.export_path.add_class("trackcalc-export-name")
-        self.export_button = widgets.Button(
-            description="Export to Excel", icon="file-excel-o",
-            tooltip="Write the case and results shown as a calculation workbook",
-            layout=widgets.Layout(width="auto"))
-        self.export_button.add_class("trackcalc-export")
+        self.export_button = _button(
+            "Export to Excel", "trackcalc-export",
+            "Write the case and results shown as a calculation workbook", icon="file-excel-o")
         self._start_machinery(export_name)
 
         self._build_figures()
