@@ -152,3 +152,17 @@ def compare(book, values, sheets=None):
             if abs(got - ex) > EXACT_RTOL * scale:
                 bad.append(f"{where}: {got!r} vs its own formula in double precision {ex!r}")
     return bad
+
+
+def fail_after_saving(monkeypatch):
+    """Make every openpyxl save write a complete file, then fail: the writer's temporary
+    file exists and is whole when the error comes, as after a late disk failure."""
+    from openpyxl import Workbook
+
+    real = Workbook.save
+
+    def save(self, filename):
+        real(self, filename)  # a complete temporary file, then the failure
+        raise RuntimeError("disk on fire")
+
+    monkeypatch.setattr(Workbook, "save", save)

@@ -610,22 +610,10 @@ def test_unreadable_files_are_clear_errors(tmp_path):
 # writing: atomic, clear errors
 # ---------------------------------------------------------------------------
 
-def _boom_after_writing(monkeypatch):
-    from openpyxl import Workbook
-
-    real = Workbook.save
-
-    def save(self, filename):
-        real(self, filename)  # a complete temporary file, then the failure
-        raise RuntimeError("disk on fire")
-
-    monkeypatch.setattr(Workbook, "save", save)
-
-
 def test_a_failed_export_leaves_the_old_file_and_no_temporary(tmp_path, monkeypatch):
     target = tmp_path / "book.xlsx"
     target.write_bytes(b"the old workbook")
-    _boom_after_writing(monkeypatch)
+    xh.fail_after_saving(monkeypatch)
     with pytest.raises(RuntimeError, match="disk on fire"):
         excel.write_workbook(trackcalc.default_case(), target, models="uniform")
     assert target.read_bytes() == b"the old workbook"
@@ -633,7 +621,7 @@ def test_a_failed_export_leaves_the_old_file_and_no_temporary(tmp_path, monkeypa
 
 
 def test_a_failed_export_leaves_no_file(tmp_path, monkeypatch):
-    _boom_after_writing(monkeypatch)
+    xh.fail_after_saving(monkeypatch)
     with pytest.raises(RuntimeError):
         excel.write_workbook(trackcalc.default_case(), tmp_path / "new.xlsx", models="uniform")
     assert list(tmp_path.iterdir()) == []

@@ -215,23 +215,11 @@ def test_calibrated_case_file_loads_back_exactly(tmp_path, traction_fit):
     assert back.uncertainty.correlation[0][1] == float(fit.correlation[0, 1])
 
 
-def _boom_after_writing(monkeypatch):
-    from openpyxl import Workbook
-
-    real = Workbook.save
-
-    def save(self, filename):
-        real(self, filename)  # a complete temporary file, then the failure
-        raise RuntimeError("disk on fire")
-
-    monkeypatch.setattr(Workbook, "save", save)
-
-
 def test_a_failed_write_leaves_no_file_and_an_old_one_untouched(tmp_path, monkeypatch,
                                                                 comparison, traction_fit):
     old = tmp_path / "old.xlsx"
     old.write_bytes(b"the old workbook")
-    _boom_after_writing(monkeypatch)
+    xh.fail_after_saving(monkeypatch)
     with pytest.raises(RuntimeError, match="disk on fire"):
         fieldbook.write_comparison_workbook(tmp_path / "new.xlsx", comparison)
     with pytest.raises(RuntimeError, match="disk on fire"):
