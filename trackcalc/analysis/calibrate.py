@@ -420,8 +420,8 @@ def calibrate_traction(case: Case, records, model: str, free, *, loss="linear",
                                     estimate_error=estimate_error)
         return bin_means(values[model]), how[model]
 
-    try:
-        model_at(x0)
+    try:  # the records against the starting case: it must solve, and it is reported
+        start = compare_traction(case, records, [model], exact=exact)
     except (InputError, SolverError) as exc:
         raise InputError(f"the {model} model cannot be solved for the starting case: "
                          f"{exc}") from None
@@ -507,7 +507,6 @@ def calibrate_traction(case: Case, records, model: str, free, *, loss="linear",
     for msg in base_msgs:
         warnings.warn(msg, FitWarning, stacklevel=2)
     calibrated_case = case_at(x)
-    start = compare_traction(case, records, [model], exact=exact)
     calibrated = compare_traction(calibrated_case, records, [model], exact=exact)
     return TractionFit(model, tuple(qualified), fit, calibrated_case, start, calibrated, loss,
                        fs_used, binning, tuple(notes), all_msgs)
