@@ -4,7 +4,7 @@ Every ``import`` and ``from ... import`` in ``trackcalc/`` (at module level
 and inside functions) is resolved to the trackcalc module it names.  The
 tests fail on an import of a higher layer, on a cycle anywhere in the graph,
 on a function-level import between trackcalc's own modules outside the
-command line, and on an equation module that imports more than numpy, scipy
+command line's dispatcher, and on an equation module that imports more than numpy, scipy
 and the standard library.  A second group checks that the rule can fail:
 the same checker run on small made-up import graphs.
 """
@@ -35,8 +35,9 @@ LAYERS = {
     "__init__": 8,  # the public API
 }
 
-#: Where a function-level import of a trackcalc module is allowed (start-up time).
-LAZY_ALLOWED = {"cli"}
+#: Where a function-level import of a trackcalc module is allowed (start-up time): the
+#: command line's dispatcher, which imports the chosen sub-command's module only.
+LAZY_ALLOWED = {"trackcalc.cli": "run_command"}
 
 #: What an equation module may import besides trackcalc.core and its own layer.
 EQUATION_IMPORTS = {"numpy", "scipy", "__future__", "dataclasses", "typing", "math", "warnings",
@@ -121,7 +122,7 @@ def violations(edges: dict) -> list[str]:
                 continue
             if layer_of(target) > layer_of(mod):
                 bad.append(f"{mod}:{line} imports {target}, a higher layer")
-            if lazy and mod.split(".")[1:2] and mod.split(".")[1] not in LAZY_ALLOWED:
+            if lazy and mod != "trackcalc" and mod not in LAZY_ALLOWED:
                 bad.append(f"{mod}:{line} imports {target} inside a function")
     bad += [f"import cycle: {' -> '.join(c)}" for c in cycles(edges)]
     return bad
@@ -176,12 +177,41 @@ def test_no_upward_import_no_cycle_no_function_level_import():
 
 def test_package_imports_are_resolved():
     # the checker sees the imports that matter: the models use the equations,
-    # the workbook writer the models, the command line the workbook lazily
+    # the workbook writer the models, the command line its sub-commands lazily
+    # and each sub-command (here run) what it needs at module level
     edges = graph()
     assert any(m == "trackcalc.equations.contact" for m, _, _ in edges["trackcalc.models.flat"])
     assert any(m == "trackcalc.models.sweep" for m, _, _ in edges["trackcalc.iotools.workbook"])
-    assert any(m == "trackcalc.iotools.workbook" and lazy
-               for m, _, lazy in edges["trackcalc.cli"])
+    assert any(m == "trackcalc.cli.run" and lazy for m, _, lazy in edges["trackcalc.cli"])
+    assert any(m == "trackcalc.iotools.workbook" and not lazy
+               for m, _, lazy in edges["trackcalc.cli.run"])
+
+
+def function_level_imports(path: Path) -> list[tuple[str, int, str]]:
+    """``(function, line, imported trackcalc module)`` for each import inside a function."""
+    text = path.read_text(encoding="utf-8")
+    this = module_name(path)
+    out = []
+    for fn in ast.walk(ast.parse(text)):
+        if isinstance(fn, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            for node in ast.walk(fn):
+                if isinstance(node, (ast.Import, ast.ImportFrom)):
+                    source = ast.get_source_segment(text, node)
+                    for target, _, _ in imports_in(source, this, path.name == "__init__.py"):
+                        if target.startswith("trackcalc"):
+                            out.append((fn.name, node.lineno, target))
+    return out
+
+
+def test_function_level_imports_are_the_dispatchers_only():
+    """In the command line's own module, only the dispatcher imports inside a function:
+    the sub-command modules import at module level (start-up stays short because the
+    dispatcher imports only the chosen one)."""
+    for module, dispatcher in LAZY_ALLOWED.items():
+        path = PACKAGE.joinpath(*module.split(".")[1:], "__init__.py")
+        found = function_level_imports(path)
+        assert {fn for fn, _, _ in found} == {dispatcher}, found
+        assert any(t == "trackcalc.cli.run" for _, _, t in found)
 
 
 def test_equations_import_numpy_scipy_and_core_only():
@@ -228,6 +258,10 @@ def test_checker_finds_a_function_level_import_but_allows_it_in_the_cli():
     assert any("inside a function" in v for v in violations(edges))
     assert violations(_edges(trackcalc__cli=[("trackcalc.models.sweep", True)],
                              trackcalc__models__sweep=[])) == []
+    # a sub-command module of the command line imports at module level
+    assert any("inside a function" in v for v in violations(
+        _edges(trackcalc__cli__run=[("trackcalc.models.sweep", True)],
+               trackcalc__models__sweep=[])))
 
 
 @pytest.mark.parametrize("source, expected", [

@@ -11,6 +11,7 @@ import pytest
 
 from trackcalc import cli, load_case
 from trackcalc.analysis.uncertainty import monte_carlo
+from trackcalc.cli import run as cli_run
 from trackcalc.iotools.soiltoml import case_text
 
 SOIL = """[soil]
@@ -94,12 +95,12 @@ def test_progress_shows_only_on_a_terminal_after_the_wait():
     old = cli.sys.stderr
     try:
         cli.sys.stderr = Tty()
-        p = cli._Progress("samples", after_s=0.0)
+        p = cli_run._Progress("samples", after_s=0.0)
         p(50, 200)
         p.close()
         shown = cli.sys.stderr.getvalue()
         cli.sys.stderr = io.StringIO()  # not a terminal: nothing
-        q = cli._Progress("samples", after_s=0.0)
+        q = cli_run._Progress("samples", after_s=0.0)
         q(50, 200)
         q.close()
         quiet = cli.sys.stderr.getvalue()

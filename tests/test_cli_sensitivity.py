@@ -9,6 +9,7 @@ import pytest
 
 from trackcalc import cli, default_case
 from trackcalc.analysis.sensitivity import one_at_a_time, sobol_indices
+from trackcalc.cli import sensitivity as cli_sensitivity
 from trackcalc.iotools.casefile import default_case_text
 
 
@@ -83,7 +84,7 @@ def test_correlated_case_warns_on_one_line_given_the_case(capsys, case_file, mon
 
     case = dataclasses.replace(default_case(), uncertainty=Uncertainty(
         ("soil.c_a", "soil.delta"), (200.0, 0.5), ((1.0, -0.9), (-0.9, 1.0))))
-    monkeypatch.setattr(cli, "_load_case_arg", lambda path: case)
+    monkeypatch.setattr(cli_sensitivity, "load_case_arg", lambda path: case)
     code, out, err = run(capsys, case_file, "--slip", "0.2", "--model", "uniform",
                          "--samples", "16")
     assert code == 0, err

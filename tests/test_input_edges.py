@@ -263,15 +263,16 @@ def test_ctrl_c_and_sigterm_exit_130_without_a_traceback(tmp_path):
 
 def test_a_long_table_is_cut_on_a_terminal_not_in_a_pipe(monkeypatch, capsys):
     import trackcalc.cli as cli
+    from trackcalc.cli import run as cli_run
 
     args = ["run", "--model", "uniform,trapezoidal", "--slip", "0:0.6:301"]
     assert cli.main(args) == 0  # captured: not a terminal, every row
     assert capsys.readouterr().out.count("\ntrapezoidal ") == 301
-    monkeypatch.setattr(cli, "_is_terminal", lambda stream: True)
+    monkeypatch.setattr(cli_run, "is_terminal", lambda stream: True)
     assert cli.main(args) == 0
     out = capsys.readouterr().out
-    assert f"... {602 - cli.TERMINAL_ROWS // 2} more rows of 602: write them all with -o" in out
-    assert out.count("\nuniform ") == cli.TERMINAL_ROWS // 2
+    assert f"... {602 - cli_run.TERMINAL_ROWS // 2} more rows of 602: write them all with -o" in out
+    assert out.count("\nuniform ") == cli_run.TERMINAL_ROWS // 2
 
 
 @pytest.mark.parametrize("text", ["０:0.5:3", "0:0.5:1_0", "0:0.5:３", "0:1e400:3"])

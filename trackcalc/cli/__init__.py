@@ -1,0 +1,285 @@
+"""The ``trackcalc`` command line: the headless job.
+
+``trackcalc run [CASE] [--model M1,M2] [--slip START:STOP:NUM] [-o OUT.csv]``
+computes a case (the built-in default when CASE is omitted), prints a table
+in kN and % and writes the results.  ``trackcalc init PATH`` writes the
+default case as a commented TOML file to start from.
+``trackcalc fit-sinkage FILE.csv [--toml OUT.toml]`` and ``trackcalc fit-shear
+FILE.csv [--surface rubber|steel] [--toml OUT.toml]`` fit bevameter records
+(sections 4.2, 4.3), print the estimates with their intervals and write the
+fitted ``[soil]`` table.  ``trackcalc compare CASE RECORDS`` sets models
+against measured traction records, ``trackcalc fit-traction CASE RECORDS
+--free K,c_a`` calibrates case keys to them (issue 11).  ``trackcalc
+sensitivity CASE --slip S`` ranks the inputs by how much they move a result,
+``trackcalc app`` opens the dashboard.
+
+The package holds one module per sub-command, and this module, the parser
+and the dispatcher:
+
+- ``__init__`` (this module): :func:`main`, :func:`build_parser`, the
+  dispatcher :func:`run_command`, SIGTERM handling;
+- :mod:`.__main__`: ``python -m trackcalc.cli``;
+- :mod:`.run` (``run``), :mod:`.init` (``init``), :mod:`.fits`
+  (``fit-sinkage``, ``fit-shear``), :mod:`.traction` (``compare``,
+  ``fit-traction``), :mod:`.sensitivity` (``sensitivity``), :mod:`.app`
+  (``app``);
+- :mod:`.figures` (the pictures of ``-o OUT.png``), :mod:`.common` (what
+  several sub-commands share: ``--model``, the case argument, the ``-o``
+  targets), :mod:`.console` (printing that survives a closed pipe).
+
+The files a command writes go through one
+:class:`~trackcalc.iotools.atomic.OutputTransaction`: every error the user
+can cause ends the command with one line on stderr, ``trackcalc: error:
+...``, exit status 2, and no output file written or left half-written.
+
+A reader that stops early (``trackcalc run | head``) is not an error: the
+rest of the output goes to the null device, the command finishes its work
+(writes its ``-o`` files) and exits 0, without a message.  Status 0 rather
+than 141 (a death by SIGPIPE, what ``cat | head`` reports) because the work
+asked for was done: only the display was cut short, by the reader's choice,
+and a script under ``set -o pipefail`` should not fail for it.
+
+Start-up: this module imports only the standard library, the parameter
+registry, the errors and :mod:`.console` at module level.  Each sub-command
+module imports what it needs at module level (numpy, pandas, scipy, pint
+come with the models and the readers), and :func:`run_command` imports only
+the module of the sub-command chosen, so that ``trackcalc --version`` and
+``--help`` answer at once (bench/bench_startup.py).  That is the one
+function-level import between trackcalc's modules
+(tests/test_architecture.py).
+"""
+
+from __future__ import annotations
+
+import argparse
+import signal
+import sys
+
+from ..core.errors import TrackcalcError
+from ..core.parameters import MODEL_NAMES, SINKAGE_MODES
+from ..core.version import __version__
+from .console import flush, say
+
+__all__ = ["main", "build_parser", "run_command"]
+
+
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose usage errors are one line, like every other error."""
+
+    def error(self, message):  # noqa: D102 - argparse API
+        self.exit(2, f"trackcalc: error: {message} (see {self.prog} --help)\n")
+
+    def _print_message(self, message, file=None):  # --help | head: no traceback
+        if message:
+            say(message, end="", file=file or sys.stderr)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="trackcalc",
+        description="Tractive performance of a rubber track on soft soil (thesis chapter IV).",
+        epilog="Exit status: 0 when the command did its work (also when the reader of its "
+               "output stops early, as `| head` does), 2 for an input, a file or an option "
+               "that cannot be used (one line on stderr, no output file written).")
+    parser.add_argument("--version", action="version", version=f"trackcalc {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    p = sub.add_parser("run", help="compute a case and print/write the results")
+    p.add_argument("case", nargs="?",
+                   help="TOML case file, or a workbook trackcalc wrote (default: the built-in "
+                        "case)")
+    p.add_argument("--model", help=f"comma-separated models ({', '.join(MODEL_NAMES)})")
+    p.add_argument("--slip", help="slip sweep START:STOP:NUM, slips in [0, 1]")
+    p.add_argument("--sinkage", choices=SINKAGE_MODES,
+                   help="rigid/flexible: wheel sinkage from equilibrium (default) or 4.19/4.20")
+    p.add_argument("-o", "--output", action="append", metavar="OUT",
+                   help="write the results to OUT.csv (table) or OUT.xlsx (calculation "
+                        "workbook); may be repeated")
+    p.add_argument("--samples", type=int, metavar="N",
+                   help="Monte Carlo: N samples of the case's uncertain values "
+                        "({ value, sd } in the case file); prints the bands, -o bands.csv "
+                        "writes them, -o book.xlsx adds a Bands sheet")
+    p.add_argument("--seed", type=int, default=0,
+                   help="seed of the samples (default 0): the same seed, the same bands")
+    p.add_argument("--processes", type=int, metavar="N",
+                   help="solve the samples in a local pool of N processes")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="solve the samples on a dask.distributed cluster, e.g. "
+                        "tcp://127.0.0.1:8786 (pip install 'trackcalc[cluster]')")
+    p = sub.add_parser("init", help="write the default case as a commented TOML file")
+    p.add_argument("path", help="where to write the case file")
+    p.add_argument("--force", action="store_true", help="overwrite an existing file")
+    p = sub.add_parser("fit-sinkage",
+                       help="fit k_c, k_phi, n to bevameter plate-sinkage records (CSV)")
+    p.add_argument("file", help="CSV of plate, shape, size, sinkage, pressure (data/README.md)")
+    p.add_argument("--per-plate", action="store_true",
+                   help="fit each plate's k and n only (one plate size is enough)")
+    _add_fit_output(p)
+    p = sub.add_parser("fit-shear",
+                       help="fit K and c_a, delta (or c, phi) to shear-plate records (CSV)")
+    p.add_argument("file", help="CSV of test, normal pressure, displacement, shear stress "
+                   "(data/README.md)")
+    p.add_argument("--surface", choices=("rubber", "steel"), default="rubber",
+                   help="rubber plate: c_a, delta (eq. 4.1, default); steel grousers: c, phi "
+                   "(eq. 2.11)")
+    p.add_argument("--method", choices=("peaks", "joint"), default="peaks",
+                   help="[soil] from the line through the peaks and the mean K (default) or "
+                   "from the joint fit of all records")
+    _add_fit_output(p)
+    p = sub.add_parser("compare", help="set models against measured traction records")
+    _add_traction_input(p)
+    p.add_argument("--model", help=f"comma-separated models ({', '.join(MODEL_NAMES)}; "
+                   "default: the case's [run] models)")
+    _add_report_output(p)
+    p = sub.add_parser("fit-traction",
+                       help="calibrate case keys (K, c_a, internal_loss, ...) to measured "
+                            "traction records")
+    _add_traction_input(p)
+    p.add_argument("--model", default="trapezoidal",
+                   help=f"the model to calibrate ({', '.join(MODEL_NAMES)}; default "
+                        "trapezoidal)")
+    p.add_argument("--free", required=True,
+                   help="comma-separated case keys to calibrate, e.g. K,c_a or "
+                        "soil.K,track.internal_loss")
+    p.add_argument("--loss", default="linear",
+                   help="least-squares loss: linear (default), or a robust soft_l1, huber, "
+                        "cauchy, arctan for data with outliers")
+    p.add_argument("--f-scale", metavar="FORCE",
+                   help="the robust loss's scale, e.g. '300 N' (default: 1.4826 x the median "
+                        "absolute residual of the plain fit)")
+    p.add_argument("--bins", type=int,
+                   help="fit the means of this many slip bins per weight, quantity and run")
+    _add_report_output(p)
+    _add_fit_output(p)
+    p.add_argument("--case-toml", metavar="CASE.toml",
+                   help="write the whole case with the calibrated values put in, a case file "
+                        "that trackcalc run reads")
+    p = sub.add_parser("sensitivity",
+                       help="which input moves a result most: one-at-a-time +-1 sd swings "
+                            "and Sobol indices at one slip")
+    p.add_argument("case", help="TOML case file, or a workbook trackcalc wrote; its "
+                   "uncertainty ({ value = ..., sd = ... }) gives the sds (else +-10 %%)")
+    p.add_argument("--slip", required=True, help="the slip, in [0, 1], e.g. 0.2")
+    p.add_argument("--model", default="trapezoidal",
+                   help=f"the model ({', '.join(MODEL_NAMES)}; default trapezoidal)")
+    p.add_argument("--result", default="drawbar_pull_N",
+                   help="the result column (default drawbar_pull_N; also tractive_effort_N, "
+                        "tractive_efficiency, ...)")
+    p.add_argument("--keys", help="comma-separated case keys, e.g. soil.K,soil.c_a (default: "
+                   "the case's uncertain keys, or the soil's c_a, delta, K, n, k_c, k_phi)")
+    p.add_argument("--samples", type=int, default=1024,
+                   help="Sobol base sample, a power of 2 (default 1024; the model is solved "
+                        "samples x (keys + 2) times); 0: one at a time only")
+    p.add_argument("--seed", type=int, default=0, help="seed of the Sobol sample (default 0)")
+    p.add_argument("-o", "--output", action="append", metavar="OUT",
+                   help="write OUT.csv (one row per key: swings and indices), OUT.xlsx (the "
+                        "same and the notes) or OUT.png/.pdf/.svg (tornado chart and Sobol "
+                        "indices); may be repeated")
+    p = sub.add_parser("app", help="open the dashboard in the browser (needs the app extra)")
+    p.add_argument("case", nargs="?",
+                   help="TOML case file or workbook to open with (default: the built-in case)")
+    p.add_argument("--port", type=int, help="port on 127.0.0.1 (default 8866, or a free one)")
+    p.add_argument("--no-browser", action="store_true",
+                   help="only print the address; do not open a browser")
+    return parser
+
+
+def _add_traction_input(p):
+    p.add_argument("case", help="TOML case file, or a workbook trackcalc wrote: the vehicle, "
+                   "track and soil of the test")
+    p.add_argument("records", help="traction records, CSV or xlsx: slip or slip_pct, "
+                   "drawbar_pull_<N|kN> and/or tractive_effort_<N|kN> (data/README.md)")
+    p.add_argument("--test", help="comma-separated runs (the test column) to use; default all")
+    p.add_argument("--duplicates", choices=("keep", "drop"), default="keep",
+                   help="rows repeating an earlier row exactly: keep (default) or drop; "
+                        "reported either way")
+    p.add_argument("--exact", action="store_true", default=None,
+                   help="solve the model at every distinct slip, however many (default: "
+                        "exactly up to 1000, else on a slip grid with a stated error)")
+
+
+def _add_report_output(p):
+    p.add_argument("-o", "--output", action="append", metavar="OUT",
+                   help="write OUT.xlsx (records, model values, residuals, charts), OUT.csv "
+                        "(the points with model values and residuals) or OUT.png/.pdf/.svg "
+                        "(the plot); may be repeated")
+
+
+def _add_fit_output(p):
+    p.add_argument("--toml", metavar="OUT.toml",
+                   help="write the fitted values as { value, sd } (sd: the standard error), "
+                        "commented with their intervals, and their correlations, to OUT.toml")
+    p.add_argument("--force", action="store_true", help="overwrite an existing OUT.toml")
+    p.add_argument("--confidence", type=float, default=0.95,
+                   help="level of the intervals (default 0.95)")
+
+
+def run_command(args) -> int:
+    """Run the sub-command ``args.command`` in a transaction of its output files.
+
+    The dispatcher: only the chosen sub-command's module is imported, here
+    (``--version`` and ``--help`` never get this far, and load none of
+    them).  What the command has not committed when it ends is removed, on
+    any failure.
+    """
+    from ..iotools.atomic import OutputTransaction
+
+    name = args.command
+    if name == "run":
+        from .run import cmd_run as command
+    elif name == "init":
+        from .init import cmd_init as command
+    elif name == "fit-sinkage":
+        from .fits import cmd_fit_sinkage as command
+    elif name == "fit-shear":
+        from .fits import cmd_fit_shear as command
+    elif name == "compare":
+        from .traction import cmd_compare as command
+    elif name == "fit-traction":
+        from .traction import cmd_fit_traction as command
+    elif name == "sensitivity":
+        from .sensitivity import cmd_sensitivity as command
+    elif name == "app":
+        from .app import cmd_app as command
+    else:  # pragma: no cover - the parser knows no other
+        raise ValueError(f"unknown sub-command {name!r}")
+    with OutputTransaction() as outputs:
+        return command(args, outputs)
+
+
+def _terminate(signum, frame):  # SIGTERM ends the run as Ctrl-C does: temporaries removed
+    raise KeyboardInterrupt
+
+
+def main(argv=None) -> int:
+    """Entry point of the ``trackcalc`` console script.
+
+    Exit status 0 on success, 2 for an error the user can correct (one line
+    on stderr), 130 when interrupted (Ctrl-C or SIGTERM: no traceback, no
+    output file written or left half-written).
+    """
+    previous = None
+    try:
+        previous = signal.signal(signal.SIGTERM, _terminate)
+    except ValueError:  # not the main thread (a test harness): keep the default
+        pass
+    try:
+        args = build_parser().parse_args(argv)
+        args.argv = list(sys.argv[1:] if argv is None else argv)
+        try:
+            return run_command(args)
+        except KeyboardInterrupt:
+            say("trackcalc: interrupted", file=sys.stderr)
+            return 130
+        except TrackcalcError as exc:
+            say(f"trackcalc: error: {exc}", file=sys.stderr)
+            return 2
+        except OSError as exc:
+            where = f"{exc.filename}: " if exc.filename else ""
+            say(f"trackcalc: error: {where}{exc.strerror or exc}", file=sys.stderr)
+            return 2
+    finally:  # what is still buffered goes out now, where a closed pipe is handled
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+        flush(sys.stdout)
+        flush(sys.stderr)
+

@@ -1,0 +1,7 @@
+"""``python -m trackcalc.cli``: the ``trackcalc`` command, as the console script runs it."""
+
+import sys
+
+from . import main
+
+sys.exit(main())

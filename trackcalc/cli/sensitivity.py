@@ -1,0 +1,101 @@
+"""``trackcalc sensitivity``: which input moves a result most, at one slip.
+
+``trackcalc sensitivity CASE --slip 0.2`` swings each uncertain key of the
+case by +-1 sd, one at a time, and computes the Sobol indices of the result
+over them (``--samples``, a power of 2; 0 for the swings only).  ``-o``
+writes the table as CSV or xlsx (with the notes), or the tornado chart and
+the indices as a picture.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import pandas as pd
+
+from ..analysis.sensitivity import (
+    SensitivityWarning,
+    one_at_a_time,
+    sensitivity_table,
+    sobol_indices,
+)
+from ..core.errors import CaseFileError, TrackcalcError
+from ..core.units import parse_number
+from ..core.version import __version__
+from ..iotools.atomic import OutputTransaction
+from .common import add_report_targets, check_model, load_case_arg, with_file
+from .console import print_warnings, say
+
+try:  # the pictures of -o OUT.png/.pdf/.svg need matplotlib, an optional extra
+    from .figures import save_sensitivity_plot
+except ModuleNotFoundError:  # then a picture is refused before any work (add_report_targets)
+    save_sensitivity_plot = None
+
+__all__ = ["cmd_sensitivity"]
+
+_SENSITIVITY_SUFFIXES = (".csv", ".xlsx", ".png", ".pdf", ".svg")
+
+
+def _parse_one_slip(text: str) -> float:
+    try:
+        slip = parse_number(text.strip())
+    except ValueError:
+        raise CaseFileError(f"--slip {text!r} must be one slip, a number in [0, 1], e.g. 0.2") \
+            from None
+    if not 0.0 <= slip <= 1.0:
+        raise CaseFileError(f"--slip {text} is outside the valid range [0, 1]")
+    return slip
+
+
+def cmd_sensitivity(args, outputs: OutputTransaction) -> int:
+    """``trackcalc sensitivity``: the swings and indices printed and written to every ``-o``."""
+    add_report_targets(args, outputs, _SENSITIVITY_SUFFIXES)  # before any work
+    slip = _parse_one_slip(args.slip)
+    check_model(args.model)
+    n = args.samples
+    if n < 0 or n == 1 or n & (n - 1):
+        good = 2 ** max(1, round(math.log2(max(n, 2))))
+        raise CaseFileError(f"--samples {n} must be 0 (no Sobol indices) or a power of 2 "
+                            f"(the balance of Sobol' points), e.g. {good}")
+    case = load_case_arg(args.case)
+    say(f"trackcalc {__version__}: sensitivity of {case.origin}")
+    if not case.uncertainty:
+        say("the case gives no uncertainty: every key moved by +-10 % of its value (one at a "
+            "time)" + ("" if args.samples == 0 else "; for the Sobol indices, sd = 10 % / "
+                       "1.96 (+-10 % as a 95 % interval)"))
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", SensitivityWarning)
+        try:
+            oat = one_at_a_time(case, args.model, slip, names=args.keys, result=args.result)
+            indices = None if args.samples == 0 else sobol_indices(
+                case, args.model, slip, names=args.keys, result=args.result, n=args.samples,
+                seed=args.seed)
+        except TrackcalcError as exc:
+            raise with_file(exc, args.case) from None
+    say()
+    say(oat.summary())
+    if indices is not None:
+        say()
+        say(indices.summary())
+    print_warnings(caught, SensitivityWarning)
+    table = sensitivity_table(oat, indices)
+    for out in outputs:
+        suffix = out.suffix.lower()
+        if suffix == ".csv":
+            outputs.write(out, lambda tmp: table.to_csv(tmp, index=False, float_format="%.10g"))
+        elif suffix == ".xlsx":
+            outputs.write(out, lambda tmp: _write_sensitivity_xlsx(tmp, table, oat, indices))
+        else:
+            outputs.write(out, lambda tmp, suffix=suffix: save_sensitivity_plot(
+                tmp, suffix, oat, indices))
+    for out in outputs.commit():
+        say(f"wrote {out}")
+    return 0
+
+
+def _write_sensitivity_xlsx(path, table, oat, indices):
+    notes = list(oat.notes) + (list(indices.notes) if indices is not None else [])
+    with pd.ExcelWriter(path, engine="openpyxl") as book:
+        table.to_excel(book, sheet_name="Sensitivity", index=False)
+        pd.DataFrame({"note": notes}).to_excel(book, sheet_name="Notes", index=False)
