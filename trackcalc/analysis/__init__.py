@@ -1,11 +1,19 @@
 """Layer 4, analysis: studies over the models, measured traction against predicted.
 
-:mod:`.evaluate` (a model's vehicle totals at any set of measured slips,
-exactly or on a slip grid with a stated interpolation error),
-:mod:`.compare` (models against measured traction records: residuals, RMSE,
-bias, R²), :mod:`.calibrate` (least-squares calibration of any numeric case
-keys to the records, with intervals, correlations and identifiability
-warnings).  They call the models (:mod:`trackcalc.models`) and the fits'
+- :mod:`.evaluate`: a model's vehicle totals at any set of measured slips,
+  exactly or on a slip grid with a stated interpolation error;
+- :mod:`.compare`: models against measured traction records (residuals,
+  RMSE, bias, R²);
+- :mod:`.calibrate`: least-squares calibration of any numeric case keys to
+  the records, with intervals, correlations and identifiability warnings;
+- :mod:`.synthetic`: records made from a case plus noise;
+- :mod:`.sampling`: correlated normal samples of the uncertain values,
+  truncated to their valid ranges;
+- :mod:`.uncertainty`: Monte Carlo bands and the delta method;
+- :mod:`.sensitivity`: one-at-a-time swings and Sobol indices of a result
+  over the uncertain keys.
+
+They call the models (:mod:`trackcalc.models`) and the fits'
 statistics (:mod:`trackcalc.fitting`); they read no files: the record reader
 is :func:`trackcalc.iotools.traction.read_traction_records`, and anything
 with its attributes (``slip``, ``forces``, ``per_track``, ``test``,
