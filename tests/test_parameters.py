@@ -24,6 +24,7 @@ from trackcalc.core.parameters import (
     PARAMETERS,
     SINKAGE_MODES,
     by_key,
+    display_unit,
     parameter,
     spec,
 )
@@ -267,6 +268,16 @@ def test_fit_display_follows_the_registry(monkeypatch):
     _with_entry(monkeypatch, "fit", "p", display_unit="MPa", scale=1e6)
     text = fit.summary()
     assert "µm" in text and "MPa" in text and text != before
+
+
+def test_display_unit_is_the_registry_entry_or_the_si_unit(monkeypatch):
+    # the one lookup the fit tables and the comparison workbook share
+    for p in NUMERIC:
+        assert display_unit(p.key, p.si_unit) == (p.display_unit, p.scale), p.key
+    assert display_unit("no_such_key", "s") == ("s", 1.0)
+    assert display_unit(None, "Pa") == ("Pa", 1.0)  # an observed quantity without a key
+    _with_entry(monkeypatch, "soil", "K", display_unit="µm", scale=1e-6)
+    assert display_unit("K", "m") == ("µm", 1e-6)
 
 
 def test_observed_quantities_share_their_display():

@@ -20,7 +20,8 @@ from .errors import InputError
 from .units import SI_UNITS, parse_number, to_si
 
 __all__ = ["Parameter", "PARAMETERS", "FIT_QUANTITIES", "MODEL_NAMES", "SINKAGE_MODES",
-           "EXIT_RULES", "SHEAR_LAWS", "INTERNAL_RESISTANCE_RULES", "spec", "parameter", "by_key"]
+           "EXIT_RULES", "SHEAR_LAWS", "INTERNAL_RESISTANCE_RULES", "spec", "parameter", "by_key",
+           "display_unit"]
 
 #: Models that :func:`trackcalc.sweep` knows.
 MODEL_NAMES = ("uniform", "trapezoidal", "rigid", "flexible")
@@ -535,6 +536,40 @@ def by_key(key: str) -> Parameter:
         return _BY_KEY[key]
     except KeyError:
         raise KeyError(f"no parameter {key!r} in the registry") from None
+
+
+def display_unit(name, unit):
+    """Display unit and SI value of one display unit of a quantity, from the registry.
+
+    The fits' tables and the comparison workbook show a parameter in the
+    unit the registry gives it (kPa, mm, kN/m^(n+2)); a quantity the
+    registry does not know is shown in its SI unit.
+
+    Parameters
+    ----------
+    name : str or None
+        the quantity's registry key (:func:`by_key`), e.g. a fit parameter
+        ``"k_c"`` [-]
+    unit : str
+        its SI unit, shown unscaled if the registry does not know ``name`` [-]
+
+    Returns
+    -------
+    shown : str
+        the display unit [-]
+    scale : float
+        SI value of one display unit [SI unit]
+
+    Examples
+    --------
+    >>> display_unit("K", "m"), display_unit("tau_max", "Pa"), display_unit("x", "s")
+    (('mm', 0.001), ('kPa', 1000.0), ('s', 1.0))
+    """
+    try:
+        q = by_key(name)
+    except KeyError:
+        return unit, 1.0
+    return q.display_unit, q.scale
 
 
 _BY_TABLE_KEY = {(p.table, p.key): p for p in PARAMETERS + FIT_QUANTITIES}

@@ -72,7 +72,7 @@ import numpy as np
 from scipy import optimize, stats
 
 from ..core.errors import InputError, SolverError, check_finite, check_range
-from ..core.parameters import by_key
+from ..core.parameters import display_unit
 from ..equations.soil import bekker_pressure, shear_stress_development
 
 __all__ = [
@@ -115,36 +115,6 @@ K_RECORD_LENGTH = 3.0
 #: plate or the shear stress of a record (``"p"`` and ``"tau"`` share their display
 #: unit), or the records' K (:func:`fit_shear`'s mean K).
 _OBSERVED = {"Pa": "p", "m": "K"}
-
-
-def _display(name, unit):
-    """Display unit and SI value of one display unit of a fitted quantity, from the registry.
-
-    Parameters
-    ----------
-    name : str or None
-        the quantity's registry key (:func:`trackcalc.core.parameters.by_key`),
-        e.g. a fit parameter ``"k_c"`` [-]
-    unit : str
-        its SI unit, shown unscaled if the registry does not know ``name`` [-]
-
-    Returns
-    -------
-    shown : str
-        the display unit [-]
-    scale : float
-        SI value of one display unit [SI unit]
-
-    Examples
-    --------
-    >>> _display("K", "m"), _display("tau_max", "Pa"), _display("x", "s")
-    (('mm', 0.001), ('kPa', 1000.0), ('s', 1.0))
-    """
-    try:
-        q = by_key(name)
-    except KeyError:
-        return unit, 1.0
-    return q.display_unit, q.scale
 
 
 class FitWarning(UserWarning):
@@ -300,7 +270,7 @@ class FitResult:
         parameter, in display units (kPa, kN/m^(n+1), mm, deg)."""
         out = []
         for i, (name, unit) in enumerate(zip(self.names, self.units, strict=True)):
-            shown, scale = _display(name, unit)
+            shown, scale = display_unit(name, unit)
             lo, hi = self.intervals[i]
             out.append((name, self.estimates[i] / scale, self.standard_errors[i] / scale,
                         lo / scale, hi / scale, shown))
@@ -318,7 +288,7 @@ class FitResult:
         for name, est, se, lo, hi, unit in self.rows():
             lines.append(f"  {name:<{wn}}{est:>14.6g}{se:>13.4g}  "
                          f"{'[' + format(lo, '.6g') + ', ' + format(hi, '.6g') + ']':<29}{unit}")
-        shown, scale = _display(_OBSERVED.get(self.observed_unit), self.observed_unit)
+        shown, scale = display_unit(_OBSERVED.get(self.observed_unit), self.observed_unit)
         r2 = f"R² = {self.r_squared:.6f}, " if np.isfinite(self.r_squared) else ""
         lines.append(f"  {r2}RMSE = {self.rmse / scale:.4g} {shown}")
         return "\n".join(lines)
