@@ -412,7 +412,7 @@ def test_fit_result_access_predict_and_band():
     lo, hi = fit.band(zz, 0.1)
     assert np.all(lo < fit.predict(zz, 0.1)) and np.all(fit.predict(zz, 0.1) < hi)
     # the band narrows with more confidence in the estimates: it is t * sqrt(g C g)
-    g = fitting.bevameter._bekker_gradient(fit.estimates, zz, 0.1)
+    g = fitting.sinkage._bekker_gradient(fit.estimates, zz, 0.1)
     half = stats.t.ppf(0.975, fit.dof) * np.sqrt(np.einsum("ki,ij,kj->k", g, fit.covariance, g))
     np.testing.assert_allclose(hi - lo, 2 * half, rtol=1e-12)
     text = fit.summary()

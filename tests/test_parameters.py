@@ -178,7 +178,9 @@ def test_unknown_exit_rule_message_lists_the_registry_rules():
 
 
 def test_no_local_unit_tables_are_left():
-    for rel, name in (("trackcalc/fitting/bevameter.py", "_DISPLAY"),
+    for rel, name in (("trackcalc/fitting/statistics.py", "_DISPLAY"),
+                      ("trackcalc/fitting/sinkage.py", "_DISPLAY"),
+                      ("trackcalc/fitting/shear.py", "_DISPLAY"),
                       ("trackcalc/iotools/soiltoml.py", "_UNIT_OF"),
                       ("docs/gen_case_table.py", "EXTRA_UNITS")):
         assert name not in set(_assigned_names(ROOT / rel)), (rel, name)
@@ -281,7 +283,7 @@ def test_display_unit_is_the_registry_entry_or_the_si_unit(monkeypatch):
 
 
 def test_observed_quantities_share_their_display():
-    from trackcalc.fitting.bevameter import _OBSERVED
+    from trackcalc.fitting.statistics import _OBSERVED
 
     assert (by_key("p").display_unit, by_key("p").scale) == (
         by_key("tau").display_unit, by_key("tau").scale)

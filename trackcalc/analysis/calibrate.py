@@ -49,8 +49,7 @@ from scipy import optimize
 
 from ..core.errors import InputError, SolverError
 from ..core.parameters import spec
-from ..fitting import FitResult, FitWarning
-from ..fitting.bevameter import fit_statistics
+from ..fitting.statistics import FitResult, FitWarning, fit_statistics
 from ..models.case import Case
 from ..models.sweep import MODELS
 from .compare import Comparison, compare_traction, model_columns, traction_points
