@@ -15,11 +15,14 @@ from trackcalc import InputError
 from trackcalc.equations.soil import (
     bekker_modulus,
     bekker_pressure,
+    bekker_pressure_gradient,
     bekker_sinkage,
     bekker_sinkage_derivative,
+    coulomb_line_gradient,
     mohr_coulomb_shear_strength,
     rubber_friction_limit,
     shear_stress_development,
+    shear_stress_development_gradient,
 )
 
 EPS = np.finfo(float).eps
@@ -310,3 +313,157 @@ def test_coulomb_lines_reject_a_tensile_normal_stress(law, args):
     # a negative normal pressure would give a negative strength (-54.8 kPa at -100 kPa)
     with pytest.raises(InputError, match="normal_pressure = -100000 Pa"):
         law(-100e3, *args)
+
+
+# ------------------------------------------- derivative companions (the fits' Jacobians)
+
+@pytest.mark.parametrize("soil", [SANDY_LOAM_15, SANDY_LOAM_22, HEAVY_CLAY_40, SNOW_US])
+@pytest.mark.parametrize("z", [1e-6, 0.005, 0.05, 0.3])
+def test_bekker_pressure_gradient_written_out(soil, z):
+    n, k_c, k_phi = soil
+    b = 0.4
+    zn = math.pow(z, n)
+    expected = (zn / b, zn, (k_c / b + k_phi) * zn * math.log(z))
+    # a pow, a log and two products: a few ulp each
+    for got, want in zip(bekker_pressure_gradient(z, k_c, k_phi, n, b), expected, strict=True):
+        assert float(got) == pytest.approx(want, rel=16 * EPS)
+
+
+@pytest.mark.parametrize("soil", [SANDY_LOAM_15, SANDY_LOAM_22, SNOW_US])
+@pytest.mark.parametrize("z", [0.005, 0.05, 0.3])
+def test_bekker_pressure_gradient_finite_difference(soil, z):
+    # central differences, step 1e-5 of each parameter: p is linear in k_c and k_phi
+    # (round-off only, eps (k_c + b k_phi) / (2e-5 k_c) <= 2e-9 here), and in n the
+    # truncation (ln z)^2 h^2 / 6 is below 1e-8; 1e-7 covers both
+    n, k_c, k_phi = soil
+    b = 0.4
+    params = np.array([k_c, k_phi, n])
+    grads = bekker_pressure_gradient(z, k_c, k_phi, n, b)
+    for i, grad in enumerate(grads):
+        h = 1e-5 * params[i]
+        up, down = params.copy(), params.copy()
+        up[i] += h
+        down[i] -= h
+        fd = (float(bekker_pressure(z, *up, b)) - float(bekker_pressure(z, *down, b))) / (2 * h)
+        assert float(grad) == pytest.approx(fd, rel=1e-7), i
+
+
+def test_bekker_pressure_gradient_identity_limits_and_shapes():
+    n, k_c, k_phi = SANDY_LOAM_15
+    z = np.linspace(0.0, 0.1, 11)
+    d_kc, d_kphi, d_n = bekker_pressure_gradient(z, k_c, k_phi, n, 0.4)
+    # p is homogeneous of degree one in (k_c, k_phi): p = k_c dp/dk_c + k_phi dp/dk_phi
+    np.testing.assert_allclose(k_c * d_kc + k_phi * d_kphi, bekker_pressure(z, k_c, k_phi, n, 0.4),
+                               rtol=8 * EPS)
+    # at the surface z^n ln z -> 0 (no warning: CI runs with warnings as errors); above it
+    # the pressure and every derivative are zero
+    assert d_n[0] == 0.0 and d_kc[0] == d_kphi[0] == 0.0
+    above = bekker_pressure_gradient(-0.01, k_c, k_phi, n, 0.4)
+    assert [float(g) for g in above] == [0.0, 0.0, 0.0]
+    # shapes: sinkage (3,) against widths (2, 1), every derivative (2, 3)
+    widths = np.array([[0.2], [0.4]])
+    out = bekker_pressure_gradient(np.array([0.01, 0.02, 0.05]), k_c, k_phi, n, widths)
+    assert [g.shape for g in out] == [(2, 3)] * 3
+    assert all(np.ndim(g) == 0 for g in bekker_pressure_gradient(0.05, k_c, k_phi, n, 0.4))
+    # check=False skips the checks, not a bit of the result
+    for checked, unchecked in zip(out, bekker_pressure_gradient(
+            np.array([0.01, 0.02, 0.05]), k_c, k_phi, n, widths, check=False), strict=True):
+        np.testing.assert_array_equal(checked, unchecked)
+    with pytest.raises(InputError, match=r"^n = "):
+        bekker_pressure_gradient(0.05, k_c, k_phi, 0.0, 0.4)
+    with pytest.raises(InputError, match=r"^width = "):
+        bekker_pressure_gradient(0.05, k_c, k_phi, n, 0.0)
+    with pytest.raises(InputError, match=r"k_c/width \+ k_phi"):
+        bekker_pressure_gradient(0.05, -1e6, k_phi, n, 0.4)
+
+
+@pytest.mark.parametrize("j_over_K", [1e-12, 1e-6, 0.1, 1.0, 3.0, 40.0])
+def test_shear_development_gradient_written_out(j_over_K):
+    K, limit = 0.025, 14.19e3
+    j = j_over_K * K
+    d_limit, d_K = shear_stress_development_gradient(limit, j, K)
+    # expm1, exp and three products: a few ulp
+    assert float(d_limit) == pytest.approx(-math.expm1(-j / K), rel=4 * EPS)
+    assert float(d_K) == pytest.approx(-limit * math.exp(-j / K) * j / K**2, rel=8 * EPS)
+    # the stress is linear in its limit: tau = limit * d tau / d limit
+    assert float(limit * d_limit) == pytest.approx(
+        float(shear_stress_development(limit, j, K)), rel=2 * EPS)
+
+
+@pytest.mark.parametrize("j_over_K", [0.1, 1.0, 3.0, 10.0])
+def test_shear_development_gradient_finite_difference(j_over_K):
+    # central difference in K, step 1e-5 K: truncation ~ (j/K)^2 h^2 / K^2 <= 1e-8,
+    # round-off eps tau / h relative to |dtau/dK| ~ 1e-10; 1e-7 covers both
+    K, limit = 0.025, 14.19e3
+    j = j_over_K * K
+    h = 1e-5 * K
+    fd = (float(shear_stress_development(limit, j, K + h))
+          - float(shear_stress_development(limit, j, K - h))) / (2 * h)
+    assert float(shear_stress_development_gradient(limit, j, K)[1]) == pytest.approx(fd, rel=1e-7)
+
+
+@SETTINGS
+@given(j=st.floats(0, 10.0), K=st.floats(1e-4, 0.2), limit=st.floats(0, 1e6))
+def test_shear_development_gradient_signs(j, K, limit):
+    d_limit, d_K = shear_stress_development_gradient(limit, j, K)
+    # more limit, more stress; a larger K develops it more slowly
+    assert 0.0 <= float(d_limit) <= 1.0 and float(d_K) <= 0.0
+
+
+def test_shear_development_gradient_limits_shapes_and_checks():
+    assert [float(g) for g in shear_stress_development_gradient(1e4, 0.0, 0.025)] == [0.0, 0.0]
+    far = shear_stress_development_gradient(1e4, 100.0, 0.025)  # j = 4000 K: developed
+    assert float(far[0]) == 1.0 and float(far[1]) == 0.0
+    j = np.linspace(0.0, 0.1, 7)
+    K = np.array([[0.01], [0.025]])
+    out = shear_stress_development_gradient(np.array([[1e4], [2e4]]), j, K)
+    assert [g.shape for g in out] == [(2, 7), (2, 7)]
+    out = shear_stress_development_gradient(1e4, j, K)
+    assert [g.shape for g in out] == [(2, 7), (2, 7)]  # both derivatives: one shape
+    # check=False skips the checks, not a bit of the result (a scalar K, an array K)
+    for K in (0.025, np.array([[0.01], [0.025]])):
+        for a, b in zip(shear_stress_development_gradient(1e4, j, K),
+                        shear_stress_development_gradient(1e4, j, K, check=False), strict=True):
+            np.testing.assert_array_equal(a, b)
+    with pytest.raises(InputError, match=r"^K = "):
+        shear_stress_development_gradient(1e4, 0.01, 0.0)
+    with pytest.raises(InputError, match=r"^displacement = -0\.01"):
+        shear_stress_development_gradient(1e4, [0.0, -0.01], 0.025)
+
+
+@pytest.mark.parametrize("water", sorted(TABLE_4_1))
+@pytest.mark.parametrize("p", [0.0, 5e3, 20e3, 80e3])
+def test_coulomb_line_gradient_written_out_and_finite_difference(water, p):
+    phi, c, delta, c_a = TABLE_4_1[water]
+    d_c, d_phi = coulomb_line_gradient(p, phi)
+    assert float(d_c) == 1.0
+    # d(p tan phi)/d phi [deg] = p sec^2 phi * pi/180: a cos, a square and three products
+    expected = p / math.cos(math.radians(phi)) ** 2 * math.pi / 180.0
+    assert float(d_phi) == pytest.approx(expected, rel=8 * EPS, abs=0.0)
+    # central difference in the angle, step 1e-4 deg: truncation
+    # (tan phi's third derivative) h^2/6 relative below 1e-9; round-off ~ eps tau / h ~ 1e-10
+    h = 1e-4
+    fd = (float(mohr_coulomb_shear_strength(p, c, phi + h))
+          - float(mohr_coulomb_shear_strength(p, c, phi - h))) / (2 * h)
+    assert float(d_phi) == pytest.approx(fd, rel=1e-7, abs=1e-9)
+    fd_c = (float(rubber_friction_limit(p, c_a + 1.0, delta))
+            - float(rubber_friction_limit(p, c_a - 1.0, delta))) / 2.0
+    assert float(coulomb_line_gradient(p, delta)[0]) == pytest.approx(fd_c, rel=1e-12)
+
+
+def test_coulomb_line_gradient_shapes_and_checks():
+    p = np.array([0.0, 1e4, 2e4])
+    angles = np.array([[20.0], [30.0]])
+    d_c, d_angle = coulomb_line_gradient(p, angles)
+    assert d_c.shape == d_angle.shape == (2, 3) and np.all(d_c == 1.0)
+    assert np.ndim(coulomb_line_gradient(1e4, 30.0)[1]) == 0
+    for a, b in zip(coulomb_line_gradient(p, angles),
+                    coulomb_line_gradient(p, angles, check=False), strict=True):
+        np.testing.assert_array_equal(a, b)
+    # a fit's line may pass through a negative angle on its way: unchecked, it is computed
+    assert float(coulomb_line_gradient(1e4, -5.0, check=False)[1]) > 0
+    with pytest.raises(InputError, match=r"^angle = 90"):
+        coulomb_line_gradient(1e4, 90.0)
+    with pytest.raises(InputError, match=r"^normal_pressure = -1"):
+        coulomb_line_gradient(-1.0, 30.0)
+

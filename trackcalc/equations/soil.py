@@ -59,11 +59,14 @@ from ..core.errors import InputError, check_range
 __all__ = [
     "bekker_modulus",
     "bekker_pressure",
+    "bekker_pressure_gradient",
     "bekker_sinkage",
     "bekker_sinkage_derivative",
     "mohr_coulomb_shear_strength",
     "rubber_friction_limit",
+    "coulomb_line_gradient",
     "shear_stress_development",
+    "shear_stress_development_gradient",
 ]
 
 
@@ -243,6 +246,59 @@ def bekker_sinkage_derivative(pressure, k_c, k_phi, n, width, *, check=True):
         return (p / k) ** (1.0 / n - 1.0) / (n * k)
 
 
+def bekker_pressure_gradient(sinkage, k_c, k_phi, n, width, *, check=True):
+    r"""Derivatives of Bekker's pressure with respect to k_c, k_phi and n (eq. 2.1).
+
+    Parameters
+    ----------
+    sinkage : array_like
+        sinkage z below the undisturbed surface; negative values (above the
+        surface, where the pressure is zero) give zero derivatives [m]
+    k_c, k_phi, n, width :
+        as in :func:`bekker_pressure` [N/m^(n+1), N/m^(n+2), -, m]
+    check : bool, optional
+        check the arguments (default), as in :func:`bekker_modulus`; a fit
+        passes ``False`` on its trial steps [-]
+
+    Returns
+    -------
+    dp_dk_c : ndarray
+        :math:`\partial p/\partial k_c = z^n/b` [m^(n-1)]
+    dp_dk_phi : ndarray
+        :math:`\partial p/\partial k_\phi = z^n` [m^n]
+    dp_dn : ndarray
+        :math:`\partial p/\partial n = (k_c/b + k_\phi)\, z^n \ln z`, with z
+        in metres [Pa]
+
+    All three broadcast to one shape.
+
+    Notes
+    -----
+    The derivatives of :func:`bekker_pressure`,
+
+    .. math:: p = \left(\frac{k_c}{b} + k_\phi\right) z^n,
+
+    for the Jacobians of the pressure–sinkage fits (Bekker 1956; Wong 2008,
+    section 2.4).  At the surface (z = 0) :math:`z^n \ln z` takes its limit,
+    0 for n > 0; above it every derivative is 0, as the pressure is.
+
+    Examples
+    --------
+    >>> g = bekker_pressure_gradient(0.05, 2.56e3, 43.12e3, 0.2, 0.4)
+    >>> [round(float(v), 6) for v in g]
+    [1.373201, 0.54928, -81484.993465]
+    >>> round(float(g[1]) * float(bekker_modulus(2.56e3, 43.12e3, 0.4)), 3)  # p = k z^n
+    27200.359
+    """
+    n = check_range("n", n, 0, lo_open=True) if check else np.asarray(n, dtype=float)
+    k = bekker_modulus(k_c, k_phi, width, check=check)
+    z = np.maximum(np.asarray(sinkage, dtype=float), 0.0)
+    zn = z**n
+    ln_z = np.log(np.where(z > 0, z, 1.0))  # z^n ln z -> 0 at the surface
+    return tuple(np.array(g) for g in np.broadcast_arrays(
+        zn / np.asarray(width, dtype=float), zn, k * zn * ln_z))
+
+
 def _coulomb_line(intercept, angle_deg, normal_pressure, name_intercept, name_angle):
     check_range(name_intercept, intercept, 0, unit="Pa")
     check_range(name_angle, angle_deg, 0, 90, hi_open=True, unit="deg")
@@ -317,6 +373,58 @@ def rubber_friction_limit(normal_pressure, c_a, delta):
     return _coulomb_line(c_a, delta, normal_pressure, "c_a", "delta")
 
 
+def coulomb_line_gradient(normal_pressure, angle, *, check=True):
+    r"""Derivatives of the Coulomb line with respect to its intercept and angle (eqs. 2.11, 4.1).
+
+    Parameters
+    ----------
+    normal_pressure : array_like
+        normal pressure p [Pa]
+    angle : array_like
+        :math:`\phi` (eq. 2.11) or :math:`\delta` (eq. 4.1), in [0, 90) [deg]
+    check : bool, optional
+        check the arguments (default); ``False`` skips the checks, for a fit
+        whose line may take any angle in (-90, 90) deg on its way [-]
+
+    Returns
+    -------
+    dtau_dintercept : ndarray
+        :math:`\partial\tau/\partial c = 1` [-]
+    dtau_dangle : ndarray
+        :math:`\partial\tau/\partial\phi = p \sec^2\phi \cdot \pi/180`, per
+        degree [Pa/deg]
+
+    Both broadcast to one shape.
+
+    Notes
+    -----
+    The derivatives of :func:`mohr_coulomb_shear_strength` and
+    :func:`rubber_friction_limit`, the same line with their own symbols,
+
+    .. math:: \tau_{max} = c + p\tan\phi \quad (2.11), \qquad
+              \tau_{f\,max} = c_a + p\tan\delta \quad (4.1),
+
+    for the Jacobians of the Coulomb-line fits.  Neither depends on the
+    intercept.
+
+    Examples
+    --------
+    Table 4.1 at 21.6 % water content, 20 kPa contact pressure:
+
+    >>> d_c, d_delta = coulomb_line_gradient(20e3, 29.9)
+    >>> float(d_c), round(float(d_delta), 6)
+    (1.0, 464.485985)
+    """
+    if check:
+        p = check_range("normal_pressure", normal_pressure, 0, unit="Pa")
+        angle = check_range("angle", angle, 0, 90, hi_open=True, unit="deg")
+    else:
+        p = np.asarray(normal_pressure, dtype=float)
+    sec2 = 1.0 / np.cos(np.radians(angle)) ** 2
+    d_angle = p * sec2 * np.pi / 180.0
+    return np.ones(np.shape(d_angle)), np.array(d_angle)
+
+
 def shear_stress_development(shear_limit, displacement, K):
     r"""Shear or frictional stress developed after a displacement (eqs. 2.6, 4.2).
 
@@ -353,3 +461,59 @@ def shear_stress_development(shear_limit, displacement, K):
     K = check_range("K", K, 0, lo_open=True, unit="m")
     j = check_range("displacement", displacement, 0, unit="m")
     return -np.asarray(shear_limit, dtype=float) * np.expm1(-j / K)
+
+
+def shear_stress_development_gradient(shear_limit, displacement, K, *, check=True):
+    r"""Derivatives of the developed stress with respect to its limit and K (eqs. 2.6, 4.2).
+
+    Parameters
+    ----------
+    shear_limit : array_like
+        stress approached at large displacement, as in
+        :func:`shear_stress_development` [Pa]
+    displacement : array_like
+        shear (friction) displacement j >= 0 [m]
+    K : array_like
+        shear (frictional) deformation modulus, K > 0 [m]
+    check : bool, optional
+        check the arguments (default); ``False`` skips the checks, for a
+        fit's trial steps [-]
+
+    Returns
+    -------
+    dtau_dlimit : ndarray
+        :math:`\partial\tau/\partial\tau_{max} = 1 - e^{-j/K}` [-]
+    dtau_dK : ndarray
+        :math:`\partial\tau/\partial K = -\tau_{max}\, e^{-j/K}\, j/K^2` [Pa/m]
+
+    Both broadcast to one shape.
+
+    Notes
+    -----
+    The derivatives of :func:`shear_stress_development`,
+
+    .. math:: \tau = \tau_{max}\left(1 - e^{-j/K}\right),
+
+    for the Jacobians of the shear fits; the first is the law's shape,
+    computed with ``expm1`` as the law is.  A scalar K is squared as a
+    scalar (the C library's ``pow``), as the fits always computed it.
+
+    Examples
+    --------
+    One modulus of displacement:
+
+    >>> d_limit, d_K = shear_stress_development_gradient(10e3, 0.02, 0.02)
+    >>> round(float(d_limit), 6), round(float(d_K), 3)
+    (0.632121, -183939.721)
+    """
+    if check:
+        check_range("K", K, 0, lo_open=True, unit="m")
+        j = check_range("displacement", displacement, 0, unit="m")
+    else:
+        j = np.asarray(displacement, dtype=float)
+    if not np.isscalar(K):
+        K = np.asarray(K, dtype=float)
+    limit = np.asarray(shear_limit, dtype=float)
+    d_limit = -np.expm1(-j / K)
+    d_K = -limit * np.exp(-j / K) * j / K**2
+    return tuple(np.array(g) for g in np.broadcast_arrays(d_limit, d_K))

@@ -44,7 +44,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core.errors import InputError, check_finite, check_range
-from ..equations.soil import shear_stress_development
+from ..equations.soil import (
+    coulomb_line_gradient,
+    shear_stress_development,
+    shear_stress_development_gradient,
+)
 from .statistics import (
     FitResult,
     check_confidence,
@@ -119,8 +123,8 @@ def _curve(params, displacement):
 
 def _curve_gradient(params, displacement):
     tau_max, K = params
-    j = np.asarray(displacement, dtype=float)
-    return np.stack([-np.expm1(-j / K), -tau_max * np.exp(-j / K) * j / K**2], axis=-1)
+    return np.stack(shear_stress_development_gradient(tau_max, displacement, K, check=False),
+                    axis=-1)
 
 
 def _k_grid(j):
@@ -215,7 +219,8 @@ def fit_shear_curve(displacement, shear_stress, confidence=0.95, label=""):
         raise InputError(f"{label_prefix(label)}tau_max and K need two or more different "
                          "displacements")
     grid = _k_grid(j)
-    g = -np.expm1(-j[None, :] / grid[:, None])
+    # for a fixed K the stress is linear in tau_max, with the basis d tau / d tau_max
+    g, _ = shear_stress_development_gradient(1.0, j[None, :], grid[:, None], check=False)
     t = (g @ tau) / np.einsum("ij,ij->i", g, g)
     ssr = np.sum((tau[None, :] - t[:, None] * g) ** 2, axis=1)
     best = int(np.argmin(ssr))
@@ -241,9 +246,7 @@ def _line(params, normal_pressure):
 
 
 def _line_gradient(params, normal_pressure):
-    p = np.asarray(normal_pressure, dtype=float)
-    sec2 = 1.0 / np.cos(np.radians(params[1])) ** 2
-    return np.stack([np.ones_like(p), p * sec2 * np.pi / 180.0], axis=-1)
+    return np.stack(coulomb_line_gradient(normal_pressure, params[1], check=False), axis=-1)
 
 
 def _check_line(names, x, label, messages):
@@ -345,11 +348,10 @@ def _joint_gradient(params, normal_pressure, displacement):
     c, angle, K = params
     p, j = np.broadcast_arrays(np.asarray(normal_pressure, dtype=float),
                                np.asarray(displacement, dtype=float))
-    g = -np.expm1(-j / K)
-    limit = coulomb_line(p, c, angle)
-    sec2 = 1.0 / np.cos(np.radians(angle)) ** 2
-    return np.stack([g, p * sec2 * np.pi / 180.0 * g, -limit * np.exp(-j / K) * j / K**2],
-                    axis=-1)
+    d_c, d_angle = coulomb_line_gradient(p, angle, check=False)
+    d_limit, d_K = shear_stress_development_gradient(coulomb_line(p, c, angle), j, K,
+                                                     check=False)
+    return np.stack([d_c * d_limit, d_angle * d_limit, d_K], axis=-1)  # the chain rule
 
 
 def fit_shear_joint(normal_pressure, displacement, shear_stress, surface="rubber",
@@ -421,7 +423,8 @@ def fit_shear_joint(normal_pressure, displacement, shear_stress, surface="rubber
                          "more different normal pressures")
     # start: for each K of a grid, c and tan(angle) by linear least squares
     grid = _k_grid(j)
-    g = -np.expm1(-j[None, :] / grid[:, None])  # (grid, points)
+    g, _ = shear_stress_development_gradient(1.0, j[None, :], grid[:, None],
+                                             check=False)  # d tau / d limit, (grid, points)
     a = np.stack([g, p * g], axis=-1)  # (grid, points, 2)
     ata = np.einsum("kia,kib->kab", a, a)
     atb = np.einsum("kia,i->ka", a, tau)

@@ -47,7 +47,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core.errors import InputError, check_finite, check_range
-from ..equations.soil import bekker_pressure
+from ..equations.soil import bekker_pressure, bekker_pressure_gradient
 from .statistics import (
     FitResult,
     check_confidence,
@@ -79,10 +79,10 @@ def _plate_curve(params, sinkage):
 
 
 def _plate_gradient(params, sinkage):
+    # d p / d (k, n): the law's k_phi and n derivatives with k_c = 0, k_phi = k, b = 1 m
     k, n = params
-    z = np.asarray(sinkage, dtype=float)
-    zn = z**n
-    return np.stack([zn, k * zn * np.log(z)], axis=-1)
+    _, d_k, d_n = bekker_pressure_gradient(sinkage, 0.0, k, n, 1.0, check=False)
+    return np.stack([d_k, d_n], axis=-1)
 
 
 def _check_n(n, label, messages):
@@ -204,11 +204,14 @@ def fit_pressure_sinkage(sinkage, pressure, method="nls", n=None, confidence=0.9
         zn = z**n
         k = float(zn @ p / (zn @ zn))
         fitted = _plate_curve((k, n), z)
+
+        def gradient(x, s):  # d p / d k alone
+            return _plate_gradient((x[0], n), s)[..., :1]
+
         return fit_statistics(
             f"p = k z^n with n = {n:.6g} fixed (eq. 2.1)", ("k",), ("N/m^(n+2)",), [k],
-            zn[:, None], p, fitted, confidence, label, messages, "Pa",
-            predict=lambda x, s: _plate_curve((x[0], n), s),
-            gradient=lambda x, s: np.asarray(s, dtype=float)[..., None] ** n)
+            gradient([k], z), p, fitted, confidence, label, messages, "Pa",
+            predict=lambda x, s: _plate_curve((x[0], n), s), gradient=gradient)
     if z.size < 2:
         raise InputError(f"{label_prefix(label)}{z.size} point(s) cannot determine k and n: "
                          "a plate record needs two or more")
@@ -253,9 +256,8 @@ def _bekker_curve(params, sinkage, width):
 
 def _bekker_gradient(params, sinkage, width):
     k_c, k_phi, n = params
-    z, b = np.broadcast_arrays(np.asarray(sinkage, dtype=float), np.asarray(width, dtype=float))
-    zn = z**n
-    return np.stack([zn / b, zn, (k_c / b + k_phi) * zn * np.log(z)], axis=-1)
+    return np.stack(bekker_pressure_gradient(sinkage, k_c, k_phi, n, width, check=False),
+                    axis=-1)
 
 
 def bekker_two_plate(width_1, k_1, width_2, k_2):
