@@ -24,13 +24,16 @@ from scipy.integrate import quad
 
 from trackcalc import InputError
 from trackcalc.equations.contact import (
-    GAUSS_ORDER,
     ContactForces,
+    integrate_contact_stresses,
+    shear_displacement,
+)
+from trackcalc.equations.quadrature import (
+    GAUSS_ORDER,
     graded_nodes,
     graded_rule,
     grading_levels,
-    integrate_contact_stresses,
-    shear_displacement,
+    profile_levels,
 )
 
 EPS = np.finfo(float).eps
@@ -113,6 +116,16 @@ def test_grading_levels_examples():
     assert grading_levels(0.1) == grading_levels(1.0) == 2
     assert grading_levels(np.array([3.0, 100.0])) == grading_levels(100.0)
     assert grading_levels(1e300) == 60
+
+
+@pytest.mark.parametrize("r", [0.1, 8.0, 60.0, 1500.0, 1e300])
+def test_profile_levels(r):
+    # one end: the depth for r; both ends: that depth for the interval that grows j
+    # at the slip's rate, one level less (at least 2) for the others
+    assert profile_levels(r) == grading_levels(r)
+    front, other = profile_levels(r, both=True)
+    assert front == grading_levels(r) and other == max(2, front - 1)
+    assert all(isinstance(v, int) for v in (front, other))
 
 
 @pytest.mark.parametrize("levels", [2, 6, 12])
@@ -479,7 +492,7 @@ def test_bad_inputs(kw, name):
 
 
 def test_rule_construction_rejects_meaningless_levels():
-    from trackcalc.equations.contact import graded_nodes, grading_levels
+    from trackcalc.equations.quadrature import graded_nodes, grading_levels
 
     with pytest.raises(InputError, match="levels = 0"):
         graded_nodes(0)

@@ -40,13 +40,14 @@ from scipy.integrate import IntegrationWarning, quad
 from scipy.special import gamma
 
 from trackcalc import InputError
-from trackcalc.equations.contact import graded_rule, grading_levels, integrate_contact_stresses
+from trackcalc.equations.contact import integrate_contact_stresses
 from trackcalc.equations.profiles import (
     Profile,
     flexible_geometry_valid,
     flexible_profile,
     rigid_profile,
 )
+from trackcalc.equations.quadrature import graded_rule, grading_levels
 
 EPS = np.finfo(float).eps
 SETTINGS = settings(max_examples=20, deadline=None)

@@ -34,8 +34,9 @@ from scipy.optimize import brentq
 import trackcalc
 import trackcalc.models
 from trackcalc import InputError, SolverError, TrackcalcError, default_case, sweep
-from trackcalc.equations.contact import graded_rule, grading_levels, integrate_contact_stresses
+from trackcalc.equations.contact import integrate_contact_stresses
 from trackcalc.equations.profiles import flexible_profile
+from trackcalc.equations.quadrature import graded_rule, grading_levels
 from trackcalc.models import flexible_track, rigid_track
 
 # derandomized, and without shrinking: a failing example of these slow

@@ -2,7 +2,8 @@
 
 :mod:`.soil` (pressure-sinkage, shear and friction laws), :mod:`.pressure`
 (contact-pressure distributions), :mod:`.contact` (the one stress
-integrator), :mod:`.geometry` and :mod:`.profiles` (the shapes of the rigid
+integrator), :mod:`.quadrature` (its graded node rules), :mod:`.geometry`
+and :mod:`.profiles` (the shapes of the rigid
 and flexible contacts), :mod:`.resistance` (compaction and rigid-wheel
 sinkage), :mod:`.drive` (friction drive and internal losses),
 :mod:`.performance` (drawbar pull, traction coefficient, efficiency).

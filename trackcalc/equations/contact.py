@@ -12,24 +12,10 @@ and returns the resultant forces of one track (Notes of
 :func:`integrate_contact_stresses`).  The uniform and trapezoidal models use
 it on a flat profile; the rigid and flexible models on tilted and curved ones.
 
-Quadrature
-----------
-The shear factor :math:`1 - e^{-j/K}` varies on the length scale ``K / i``,
-which can be a thousandth of the contact length at high slip.  Nodes are
-therefore Gauss–Legendre on panels graded geometrically (ratio 2) towards
-the start of contact.  On a panel ``[x0, 2 x0]`` the exponential has either
-decayed (``x0 >> K/i``) or is resolved (``x0 ~ K/i``), so a 16-point rule is
-exact to round-off for every slip, and polynomial pressures are integrated
-exactly.  The grading depth is set from the largest value of ``L/K`` the
-profile must resolve.
-
-Where the contact begins or ends at the soil surface (a wheel entering the
-soil, a track end lifted out of it), the sinkage vanishes linearly and
-Bekker's pressure ``k z^n`` behaves like ``s^n``: not smooth.  The panel that
-touches such an end then carries a Gauss–Jacobi rule with the weight
-``s^n`` for every term proportional to the pressure (``pressure_weights``),
-so that ``p / s^n`` — smooth — is what the rule sees; the other terms use
-interpolatory weights on the same nodes (:func:`graded_rule`).
+The nodes and weights of a profile come from the rules of
+:mod:`trackcalc.equations.quadrature` (Gauss–Legendre panels graded towards
+the start of contact, Gauss–Jacobi end panels where the pressure vanishes
+like :math:`s^n`); this module keeps the physics.
 
 Notes
 -----
@@ -70,170 +56,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..core.errors import InputError, check_range
+from ..core.errors import check_range
 
 __all__ = [
-    "GAUSS_ORDER",
-    "graded_nodes",
-    "graded_rule",
-    "grading_levels",
     "shear_displacement",
     "ContactForces",
     "integrate_contact_stresses",
 ]
-
-#: Gauss–Legendre points per panel.
-GAUSS_ORDER = 16
-
-_GL_T, _GL_W = np.polynomial.legendre.leggauss(GAUSS_ORDER)
-
-
-def grading_levels(length_over_K):
-    """Number of geometric panels needed to resolve ``exp(-j/K)`` on a length.
-
-    Parameters
-    ----------
-    length_over_K : float
-        largest ratio of the length to grade (the contact, or the longest
-        stretch over which j grows at the rate of the slip) to the
-        deformation modulus [-]
-
-    Returns
-    -------
-    levels : int
-        panels so that the first one spans at most 8 K [-]
-
-    Notes
-    -----
-    On a panel ``[x0, 2 x0]`` the 16-point rule integrates ``exp(-a x)`` with
-    a relative error below 1e-20 for every ``a x0``; only the first panel
-    ``[0, h]`` needs ``a h`` small, and ``a h <= 8`` keeps its error at
-    round-off (``tests/test_contact.py`` checks the closed forms).
-
-    Examples
-    --------
-    >>> grading_levels(100.0), grading_levels(1500.0)
-    (5, 9)
-    """
-    r = float(np.max(check_range("length / K", length_over_K, 0, lo_open=True)))
-    return int(np.clip(np.ceil(np.log2(max(r, 1.0) / 8.0)) + 1, 2, 60))
-
-
-def graded_nodes(levels, grade_start=True, grade_end=False):
-    """Gauss–Legendre nodes and weights on [0, 1], panels graded towards the ends.
-
-    Parameters
-    ----------
-    levels : int
-        number of geometric panels (ratio 2) towards each graded end [-]
-    grade_start, grade_end : bool
-        grade towards 0, towards 1, or both (then the halves are graded) [-]
-
-    Returns
-    -------
-    t, w : ndarray
-        nodes and weights, ``w.sum() == 1`` to round-off [-]
-
-    Examples
-    --------
-    >>> t, w = graded_nodes(4)
-    >>> t.size, round(float(w.sum()), 15), round(float(np.sum(w * t**3)), 15)
-    (64, 1.0, 0.25)
-    """
-    levels = int(levels)
-    if levels < 1:
-        raise InputError(f"levels = {levels} must be a whole number >= 1")
-    if grade_start and grade_end:
-        t1, w1 = graded_nodes(levels, True, False)
-        t = np.concatenate([0.5 * t1, 1.0 - 0.5 * t1[::-1]])
-        w = np.concatenate([0.5 * w1, 0.5 * w1[::-1]])
-        return t, w
-    if not (grade_start or grade_end):
-        edges = np.array([0.0, 1.0])
-    else:
-        edges = np.concatenate([[0.0], 2.0 ** -np.arange(levels - 1, -1, -1.0)])
-    a, b = edges[:-1, None], edges[1:, None]
-    t = (0.5 * (b - a) * _GL_T + 0.5 * (b + a)).ravel()
-    w = (0.5 * (b - a) * _GL_W).ravel()
-    if grade_end and not grade_start:
-        t, w = 1.0 - t[::-1], w[::-1]
-    return t, w
-
-
-def _interpolatory_weights(x):
-    """Weights on [-1, 1] exact for polynomials of degree < len(x) at nodes x."""
-    V = np.polynomial.legendre.legvander(x, x.size - 1)
-    rhs = np.zeros(x.size)
-    rhs[0] = 2.0
-    return np.linalg.solve(V.T, rhs)
-
-
-def graded_rule(levels, power=0.0, both=False):
-    """Nodes on [0, 1] graded towards 0, with weights for pressures that vanish at an end.
-
-    The panels are those of :func:`graded_nodes` (ratio 2 towards 0).  The
-    first panel carries Gauss–Jacobi nodes for the weight ``t^power`` and the
-    last one nodes for ``(1 - t)^power``, so that a pressure behaving like
-    ``distance^power`` at either end is integrated to round-off.
-
-    Parameters
-    ----------
-    levels : int
-        number of geometric panels, >= 2 [-]
-    power : float
-        exponent n of the pressure near an end where the sinkage vanishes
-        linearly (Bekker's n) [-]
-    both : bool
-        grade towards both ends (each half graded towards its outer end) [-]
-
-    Returns
-    -------
-    t : ndarray
-        nodes [-]
-    w : ndarray
-        weights for smooth integrands (Gauss–Legendre inside, interpolatory
-        on the two end panels) [-]
-    w_start, w_end : ndarray
-        weights for integrands that behave like ``t^power`` near 0, or like
-        ``(1 - t)^power`` near 1, given by their values [-]
-
-    Examples
-    --------
-    ``int_0^1 t^0.7 cos(t) dt`` to round-off:
-
-    >>> t, w, w0, w1 = graded_rule(6, 0.7)
-    >>> round(float(np.sum(w0 * t**0.7 * np.cos(t))), 14), round(float(w.sum()), 14)
-    (0.46023225878567, 1.0)
-    """
-    from scipy.special import roots_jacobi
-
-    if both:
-        ta, wa, w0a, _ = graded_rule(levels, power)
-        half = 0.5
-        return (np.concatenate([half * ta, 1.0 - half * ta[::-1]]),
-                np.concatenate([half * wa, half * wa[::-1]]),
-                np.concatenate([half * w0a, half * wa[::-1]]),
-                np.concatenate([half * wa, half * w0a[::-1]]))
-    levels = max(int(levels), 2)
-    t, w = graded_nodes(levels, True, False)
-    t, w = t.copy(), w.copy()
-    w0, w1 = w.copy(), w.copy()
-    n = GAUSS_ORDER
-    xa, wa = roots_jacobi(n, 0.0, float(power))  # weight (1 + x)^power: singular at -1
-    xb, wb = roots_jacobi(n, float(power), 0.0)  # weight (1 - x)^power: singular at +1
-    h = 2.0 ** -(levels - 1)
-    # first panel [0, h]
-    t[:n] = 0.5 * h * (1.0 + xa)
-    w[:n] = 0.5 * h * _interpolatory_weights(xa)
-    w1[:n] = w[:n]
-    w0[:n] = (0.5 * h) ** (1.0 + power) * wa / t[:n] ** power
-    # last panel [1/2, 1]
-    t[-n:] = 0.75 + 0.25 * xb
-    w[-n:] = 0.25 * _interpolatory_weights(xb)
-    w0[-n:] = w[-n:]
-    w1[-n:] = 0.25 ** (1.0 + power) * wb / (1.0 - t[-n:]) ** power
-    return t, w, w0, w1
-
 
 def shear_displacement(arc_length, horizontal_distance, slip):
     r"""Friction–shear displacement along any contact shape (eq. 4.25).
@@ -405,6 +234,7 @@ def integrate_contact_stresses(arc_length, horizontal_distance, slope, weights, 
     --------
     Uniform 20 kPa under a flat 1.5 m x 0.4 m track at 10 % slip:
 
+    >>> from trackcalc.equations.quadrature import graded_nodes
     >>> t, w = graded_nodes(10)
     >>> x = 1.5 * t
     >>> f = integrate_contact_stresses(x, x, 0.0, 1.5 * w, 20e3, 0.1, 2.69e3, 29.9, 0.02, 0.4)

@@ -7,7 +7,7 @@ first point of contact, sinkage ``z``, slope ``theta`` (positive where the
 track surface faces forward and down), quadrature weights ``w`` and the
 weights ``wp`` for terms proportional to the pressure (Gauss–Jacobi where
 the pressure vanishes at an end of contact,
-:func:`trackcalc.equations.contact.graded_rule`).
+:func:`trackcalc.equations.quadrature.graded_rule`).
 
 Nodes cover only the parts of the track below the undisturbed surface, so
 that where the flexible span lifts out of the soil there is neither pressure

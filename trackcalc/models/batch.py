@@ -29,7 +29,7 @@ import numpy as np
 
 from ..core.errors import InputError, SolverError
 from ..core.parameters import spec
-from ..equations.contact import graded_nodes, grading_levels
+from ..equations.quadrature import graded_nodes, grading_levels
 from .case import Case, passes_cross_checks
 from .flat import flat_points
 from .results import check_slip
@@ -302,7 +302,7 @@ def _solve_flat(case: Case, model: str, names, values, slip, sinkage):
 
 
 def _grading_levels(ratio):
-    """:func:`~trackcalc.equations.contact.grading_levels` of each L/K in ``ratio``.
+    """:func:`~trackcalc.equations.quadrature.grading_levels` of each L/K in ``ratio``.
 
     The levels rise with L/K: the function is called at the ends of ever
     smaller runs of the sorted ratios until a run has one level, a few

@@ -20,8 +20,6 @@ from scipy.optimize import elementwise
 from ..core.errors import SolverError
 from ..equations.contact import (
     ContactForces,
-    graded_nodes,
-    grading_levels,
     integrate_contact_stresses,
 )
 from ..equations.drive import friction_drive_limit
@@ -33,6 +31,7 @@ from ..equations.pressure import (
     trapezoid_pressure,
     uniform_pressure,
 )
+from ..equations.quadrature import graded_nodes, grading_levels
 from ..equations.resistance import compaction_resistance, compaction_resistance_derivative
 from ..equations.soil import bekker_sinkage, bekker_sinkage_derivative
 from .case import Case

@@ -70,13 +70,13 @@ Quadrature
 Where the contact starts or ends at the soil surface (the entry point A, a
 lifted front end, the span crossing the surface), the sinkage vanishes
 linearly and :math:`p = k z^n \sim s^n`, with unbounded derivatives for
-n < 1.  :func:`~trackcalc.equations.contact.graded_rule` puts Gauss–Jacobi
+n < 1.  :func:`~trackcalc.equations.quadrature.graded_rule` puts Gauss–Jacobi
 nodes for the weight :math:`s^n` on the first and last panel of each
 interval and returns, besides the ordinary weights, weights for the terms
 proportional to the pressure (``pressure_weights`` of the integrator); the
 adhesion terms use interpolatory weights on the same nodes.  Panels are
 graded towards the start of each interval as deep as the exponential of
-eq. 4.2 needs (:func:`~trackcalc.equations.contact.grading_levels`: first
+eq. 4.2 needs (:func:`~trackcalc.equations.quadrature.grading_levels`: first
 panel at most 8K long).  The rigid contact is graded over its length, the
 flexible track's intervals towards both ends (:func:`_profile_rule`).
 """
@@ -90,14 +90,11 @@ from scipy.interpolate import PchipInterpolator
 from scipy.optimize import brentq
 
 from ..core.errors import InputError, SolverError, check_range
-from ..equations.contact import (
-    graded_rule,
-    grading_levels,
-    integrate_contact_stresses,
-)
+from ..equations.contact import integrate_contact_stresses
 from ..equations.geometry import tilt_angle_rad
 from ..equations.pressure import uniform_pressure
 from ..equations.profiles import flexible_geometry_valid, flexible_profile, rigid_profile
+from ..equations.quadrature import graded_rule, profile_levels
 from ..equations.resistance import compaction_resistance, rigid_wheel_sinkage
 from ..equations.soil import (
     bekker_pressure,
@@ -147,7 +144,7 @@ def _profile_rule(case: Case, length, both=False):
 
     Notes
     -----
-    The grading depth is ``grading_levels(length / K)``.  The rigid contact
+    The grading depth is ``profile_levels(length / K, both)``.  The rigid contact
     grows j at the slip's rate over its whole length; the flexible track at
     most over its front arc (beyond it j is large or grows slowly), so its
     depth is set by :math:`\pi r / 2`.  The flexible track's intervals are
@@ -159,11 +156,10 @@ def _profile_rule(case: Case, length, both=False):
     angle), and a span in the soil is split at its shallowest point, a
     lifted one at its crossings of the surface.
     """
-    levels = grading_levels(length / case.soil.K)
+    levels = profile_levels(length / case.soil.K, both)
     if not both:
         return graded_rule(levels, case.soil.n)
-    return (graded_rule(levels, case.soil.n, both=True),
-            graded_rule(max(2, levels - 1), case.soil.n, both=True))
+    return tuple(graded_rule(m, case.soil.n, both=True) for m in levels)
 
 
 def _rigid_state(case: Case, slip, zf, zre, rule):
