@@ -32,6 +32,7 @@ from trackcalc.equations.geometry import (
     mid_arc_radius,
     rear_entry_angle,
     tilt_angle,
+    tilt_angle_rad,
 )
 
 EPS = np.finfo(float).eps
@@ -163,6 +164,36 @@ def test_tilt_angle_sign_values_and_shapes():
 def test_tilt_angle_bad_inputs(kw, match):
     with pytest.raises(InputError, match=match):
         tilt_angle(**kw)
+
+
+@given(zf=st.floats(0.0, 0.2), dz=st.floats(-0.2, 0.2), L=spacings)
+@SETTINGS
+def test_tilt_angle_in_radians_eq_4_17(zf, dz, L):
+    zr = zf + dz
+    expected = math.asin((zr - zf) / L)
+    # one subtraction, one division, one asin: a few ulp, or 1e-15 rad near zero tilt
+    for beta in (tilt_angle(zf, zr, L, radians=True),
+                 tilt_angle(zf, zr, L, check=False, radians=True), tilt_angle_rad(zf, zr, L)):
+        assert float(beta) == pytest.approx(expected, rel=32 * EPS, abs=1e-15)
+
+
+def test_tilt_angle_unchecked_is_the_same_function():
+    # one function for eq. 4.17: check=False skips the checks, not a bit of the result
+    zf = np.linspace(0.0, 0.05, 6)
+    zr = np.array([[0.01], [0.04]])
+    for radians in (False, True):
+        np.testing.assert_array_equal(tilt_angle(zf, zr, 1.2, check=False, radians=radians),
+                                      tilt_angle(zf, zr, 1.2, radians=radians))
+    np.testing.assert_array_equal(tilt_angle_rad(zf, zr, 1.2),
+                                  tilt_angle(zf, zr, 1.2, radians=True))
+    # degrees are the radians converted
+    np.testing.assert_array_equal(tilt_angle(zf, zr, 1.2),
+                                  np.degrees(tilt_angle(zf, zr, 1.2, radians=True)))
+    # unchecked, an impossible geometry is NaN (NumPy warns) where the checked one raises
+    with pytest.warns(RuntimeWarning, match="invalid value"):
+        assert np.isnan(tilt_angle(0.0, 1.5, 1.2, check=False))
+    with pytest.raises(InputError, match=r"^\(z_r - z_f\) / wheel_spacing = 1\.25"):
+        tilt_angle(0.0, 1.5, 1.2, radians=True)
 
 
 @given(a2f=angles, beta=tilts)

@@ -94,20 +94,35 @@ def entry_angle(sinkage, radius):
     return np.degrees(np.arccos(1.0 - z / r))
 
 
-def tilt_angle(front_sinkage, rear_sinkage, wheel_spacing):
+def tilt_angle(front_sinkage, rear_sinkage, wheel_spacing, *, check=True, radians=False):
     r"""Tilt of the line of wheel centres from the wheel sinkages (eq. 4.17).
 
     Parameters
     ----------
     front_sinkage, rear_sinkage : array_like
-        sinkages z_f and z_r of the front and rear wheels [m]
+        sinkages z_f and z_r of the front and rear wheels (of the front and
+        rear ends of the rigid track's contact) [m]
     wheel_spacing : array_like
-        distance L between the wheel centres [m]
+        distance L between the wheel centres (the rigid contact length) [m]
+    check : bool, optional
+        check the arguments (default); ``False`` skips the checks, for a
+        solver's inner loop on sinkages whose geometry it has checked: then
+        :math:`|z_r - z_f| > L` gives NaN, with NumPy's invalid-value
+        warning [-]
+    radians : bool, optional
+        the angle in radians, as the rigid track's profile
+        (:func:`trackcalc.equations.profiles.rigid_profile`) takes it [-]
 
     Returns
     -------
     beta : ndarray
-        tilt angle, positive with the rear lower [deg]
+        tilt angle, positive with the rear lower [deg; rad with ``radians``]
+
+    Raises
+    ------
+    InputError
+        (with ``check``) for a spacing that is not positive or
+        :math:`|z_r - z_f| > L`.
 
     Notes
     -----
@@ -117,11 +132,18 @@ def tilt_angle(front_sinkage, rear_sinkage, wheel_spacing):
     --------
     >>> round(float(tilt_angle(0.02, 0.04, 1.2)), 6)
     0.954974
+    >>> round(float(tilt_angle(0.02, 0.04, 1.2, check=False, radians=True)), 9)
+    0.016667438
     """
-    L = check_range("wheel_spacing", wheel_spacing, 0, lo_open=True, unit="m")
+    if check:
+        L = check_range("wheel_spacing", wheel_spacing, 0, lo_open=True, unit="m")
+    else:
+        L = np.asarray(wheel_spacing, dtype=float)
     s = (np.asarray(rear_sinkage, float) - np.asarray(front_sinkage, float)) / L
-    check_range("(z_r - z_f) / wheel_spacing", s, -1, 1)
-    return np.degrees(np.arcsin(s))
+    if check:
+        check_range("(z_r - z_f) / wheel_spacing", s, -1, 1)
+    beta = np.arcsin(s)
+    return beta if radians else np.degrees(beta)
 
 
 def rear_entry_angle(front_exit_angle, tilt):
@@ -332,12 +354,13 @@ def exit_angle_karafiath(entry):
 
 
 def tilt_angle_rad(front_sinkage, rear_sinkage, length):
-    r"""Tilt from the sinkages of two points a length apart, in radians (eq. 4.17).
+    r"""Tilt from the sinkages of two points a length apart, in radians, unchecked (eq. 4.17).
 
-    The angle of :func:`tilt_angle`, in radians, for the rigid track with
-    tilt (section 4.4.2): its profile
+    :func:`tilt_angle` with ``check=False, radians=True``, the spelling the
+    rigid track's solver (section 4.4.2) uses: its profile
     (:func:`trackcalc.equations.profiles.rigid_profile`) takes the tilt in
-    radians, and the two points are the ends of its contact.
+    radians, the two points are the ends of its contact, and their geometry
+    was checked before the solver's loop.
 
     Parameters
     ----------
@@ -357,10 +380,6 @@ def tilt_angle_rad(front_sinkage, rear_sinkage, length):
     -----
     .. math:: \beta = \sin^{-1}\left(\frac{z_r - z_f}{L}\right)
 
-    Unlike :func:`tilt_angle` it does not check its arguments: the wheeled
-    models call it inside their solver, on sinkages whose geometry they
-    have checked.
-
     Examples
     --------
     >>> round(float(tilt_angle_rad(0.02, 0.04, 1.2)), 9)
@@ -368,5 +387,4 @@ def tilt_angle_rad(front_sinkage, rear_sinkage, length):
     >>> bool(np.isclose(np.degrees(tilt_angle_rad(0.02, 0.04, 1.2)), tilt_angle(0.02, 0.04, 1.2)))
     True
     """
-    dz = np.asarray(rear_sinkage, dtype=float) - np.asarray(front_sinkage, dtype=float)
-    return np.arcsin(dz / np.asarray(length, dtype=float))
+    return tilt_angle(front_sinkage, rear_sinkage, length, check=False, radians=True)
