@@ -24,6 +24,7 @@ from trackcalc.core.parameters import (
     PARAMETERS,
     SINKAGE_MODES,
     by_key,
+    display_unit,
     parameter,
     spec,
 )
@@ -177,7 +178,9 @@ def test_unknown_exit_rule_message_lists_the_registry_rules():
 
 
 def test_no_local_unit_tables_are_left():
-    for rel, name in (("trackcalc/fitting/bevameter.py", "_DISPLAY"),
+    for rel, name in (("trackcalc/fitting/statistics.py", "_DISPLAY"),
+                      ("trackcalc/fitting/sinkage.py", "_DISPLAY"),
+                      ("trackcalc/fitting/shear.py", "_DISPLAY"),
                       ("trackcalc/iotools/soiltoml.py", "_UNIT_OF"),
                       ("docs/gen_case_table.py", "EXTRA_UNITS")):
         assert name not in set(_assigned_names(ROOT / rel)), (rel, name)
@@ -269,8 +272,18 @@ def test_fit_display_follows_the_registry(monkeypatch):
     assert "µm" in text and "MPa" in text and text != before
 
 
+def test_display_unit_is_the_registry_entry_or_the_si_unit(monkeypatch):
+    # the one lookup the fit tables and the comparison workbook share
+    for p in NUMERIC:
+        assert display_unit(p.key, p.si_unit) == (p.display_unit, p.scale), p.key
+    assert display_unit("no_such_key", "s") == ("s", 1.0)
+    assert display_unit(None, "Pa") == ("Pa", 1.0)  # an observed quantity without a key
+    _with_entry(monkeypatch, "soil", "K", display_unit="µm", scale=1e-6)
+    assert display_unit("K", "m") == ("µm", 1e-6)
+
+
 def test_observed_quantities_share_their_display():
-    from trackcalc.fitting.bevameter import _OBSERVED
+    from trackcalc.fitting.statistics import _OBSERVED
 
     assert (by_key("p").display_unit, by_key("p").scale) == (
         by_key("tau").display_unit, by_key("tau").scale)
