@@ -101,7 +101,12 @@ def dump() -> dict:
     import openpyxl
 
     import trackcalc
-    from trackcalc import cli, excel, soildata
+    from trackcalc import cli, soildata
+
+    try:  # the calculation workbook's writer, in the reports layer since e55e2fa
+        from trackcalc.reports import workbook as excel
+    except ImportError:  # e55e2fa and before: trackcalc.excel
+        from trackcalc import excel
 
     warnings.simplefilter("ignore")
     out: dict = {}

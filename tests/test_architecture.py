@@ -29,10 +29,11 @@ LAYERS = {
     "models": 3,
     "analysis": 4,
     "iotools": 5,
-    "ui": 6,
-    "cli": 7,
-    "_compat": 8,  # the old import paths, answered on demand
-    "__init__": 8,  # the public API
+    "reports": 6,
+    "ui": 7,
+    "cli": 8,
+    "_compat": 9,  # the old import paths, answered on demand
+    "__init__": 9,  # the public API
 }
 
 #: Where a function-level import of a trackcalc module is allowed (start-up time).
@@ -179,8 +180,8 @@ def test_package_imports_are_resolved():
     # the workbook writer the models, the command line the workbook lazily
     edges = graph()
     assert any(m == "trackcalc.equations.contact" for m, _, _ in edges["trackcalc.models.flat"])
-    assert any(m == "trackcalc.models.sweep" for m, _, _ in edges["trackcalc.iotools.workbook"])
-    assert any(m == "trackcalc.iotools.workbook" and lazy
+    assert any(m == "trackcalc.models.sweep" for m, _, _ in edges["trackcalc.reports.workbook"])
+    assert any(m == "trackcalc.reports.workbook" and lazy
                for m, _, lazy in edges["trackcalc.cli"])
 
 
@@ -217,13 +218,13 @@ def test_checker_finds_an_upward_import():
 
 
 def test_checker_finds_a_cycle_inside_a_layer():
-    edges = _edges(trackcalc__iotools__casefile=[("trackcalc.iotools.workbook", False)],
-                   trackcalc__iotools__workbook=[("trackcalc.iotools.casefile", False)])
+    edges = _edges(trackcalc__iotools__casefile=[("trackcalc.iotools.workbook_reader", False)],
+                   trackcalc__iotools__workbook_reader=[("trackcalc.iotools.casefile", False)])
     assert any("cycle" in v for v in violations(edges))
 
 
 def test_checker_finds_a_function_level_import_but_allows_it_in_the_cli():
-    edges = _edges(trackcalc__iotools__workbook=[("trackcalc.models.sweep", True)],
+    edges = _edges(trackcalc__reports__workbook=[("trackcalc.models.sweep", True)],
                    trackcalc__models__sweep=[])
     assert any("inside a function" in v for v in violations(edges))
     assert violations(_edges(trackcalc__cli=[("trackcalc.models.sweep", True)],

@@ -130,8 +130,8 @@ def test_failed_write_leaves_no_partial_file(tmp_path, monkeypatch):
 
 
 def test_run_prints_the_shared_table(capsys):
-    """`trackcalc run` prints iotools.tables.format_table of its sweep, as the notebooks do."""
-    from trackcalc.iotools.tables import format_table
+    """`trackcalc run` prints reports.tables.format_table of its sweep, as the notebooks do."""
+    from trackcalc.reports.tables import format_table
 
     assert main(["run", "--model", "uniform,rigid", "--slip", "0:0.4:5", "--sinkage",
                  "chapter"]) == 0
@@ -258,7 +258,7 @@ def test_a_read_only_folder_is_refused_before_the_run(tmp_path):
 
 
 def test_one_failed_output_writes_none_and_keeps_the_old_files(tmp_path, monkeypatch):
-    from trackcalc.iotools import workbook
+    from trackcalc.reports import workbook
 
     first, second = tmp_path / "r.csv", tmp_path / "book.xlsx"
     first.write_text("old results\n")

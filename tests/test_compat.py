@@ -27,7 +27,7 @@ def test_single_home_modules_are_the_new_module_itself():
     import trackcalc.equations.soil
 
     assert trackcalc.soil is trackcalc.equations.soil
-    assert trackcalc.excel.write_workbook is trackcalc.iotools.workbook.write_workbook
+    assert trackcalc.excel.write_workbook is trackcalc.reports.workbook.write_workbook
 
 
 def test_old_from_imports():

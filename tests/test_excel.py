@@ -21,7 +21,7 @@ import pytest
 import trackcalc
 from trackcalc import excel
 from trackcalc.core.errors import CaseFileError, InputError
-from trackcalc.iotools import workbook
+from trackcalc.reports import workbook
 
 sys.path.insert(0, __file__.rsplit("/", 1)[0])
 import excel_helpers as xh  # noqa: E402

@@ -1,4 +1,4 @@
-"""The field-test workbooks and CSV (iotools.fieldbook) and the calibrated TOML (iotools.soiltoml).
+"""The field-test workbooks and CSV (reports.fieldbook) and the calibrated TOML (iotools.soiltoml).
 
 Values are read back with openpyxl and compared with the Comparison and
 TractionFit they were written from; LibreOffice (``excel_helpers``) checks
@@ -23,10 +23,10 @@ import pytest
 import trackcalc
 from trackcalc.analysis import calibrate_traction, compare_traction
 from trackcalc.core.errors import CaseFileError
-from trackcalc.iotools import fieldbook
 from trackcalc.iotools.datafiles import sample_records
 from trackcalc.iotools.soiltoml import traction_case_toml, traction_fit_toml
 from trackcalc.iotools.traction import read_traction_records
+from trackcalc.reports import fieldbook
 
 sys.path.insert(0, __file__.rsplit("/", 1)[0])
 import excel_helpers as xh  # noqa: E402

@@ -22,8 +22,8 @@ import trackcalc
 from trackcalc import TrackcalcError
 from trackcalc.iotools.datafiles import sample_records
 from trackcalc.iotools.records import read_shear_csv, read_sinkage_csv
-from trackcalc.iotools.workbook import write_workbook
 from trackcalc.iotools.workbook_reader import read_case_from_workbook
+from trackcalc.reports.workbook import write_workbook
 
 SEED = 20261216
 

@@ -299,7 +299,7 @@ def test_fit_soil_toml_units_come_from_the_registry(monkeypatch):
 def test_workbook_inputs_units_come_from_the_registry():
     pytest.importorskip("openpyxl")
     import trackcalc
-    from trackcalc.iotools.workbook import build_workbook
+    from trackcalc.reports.workbook import build_workbook
 
     book = build_workbook(trackcalc.default_case(), models=["uniform"], slip=[0.2],
                           node_slip=None)

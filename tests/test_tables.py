@@ -1,4 +1,4 @@
-"""Tests of trackcalc.iotools.tables: the command line's table, its options, and the fit tables."""
+"""Tests of trackcalc.reports.tables: the command line's table, its options, and the fit tables."""
 
 import numpy as np
 import pandas as pd
@@ -9,7 +9,9 @@ from trackcalc import InputError
 from trackcalc.core.parameters import MODEL_NAMES
 from trackcalc.iotools.datafiles import sample_records
 from trackcalc.iotools.records import read_shear_csv, read_sinkage_csv
-from trackcalc.iotools.tables import (
+from trackcalc.iotools.terrain import table_4_1
+from trackcalc.models.results import DIAGNOSTIC_COLUMNS, RESULT_COLUMNS
+from trackcalc.reports.tables import (
     CLI_COLUMNS,
     COLUMNS,
     Column,
@@ -22,8 +24,6 @@ from trackcalc.iotools.tables import (
     format_table_4_1_at,
     format_two_plate,
 )
-from trackcalc.iotools.terrain import table_4_1
-from trackcalc.models.results import DIAGNOSTIC_COLUMNS, RESULT_COLUMNS
 
 
 def _table_before(df) -> str:

@@ -10,10 +10,12 @@ layers below it (``docs/architecture.md``):
 2. :mod:`trackcalc.fitting`: soil parameters from bevameter records;
 3. :mod:`trackcalc.models`: cases, the four track models, the sweep;
 4. :mod:`trackcalc.analysis`: models against measured traction, calibration;
-5. :mod:`trackcalc.iotools`: case files, records, terrain tables, the
-   workbooks, atomic writes;
-6. :mod:`trackcalc.ui`: plots and widgets (not loaded by ``import trackcalc``);
-7. :mod:`trackcalc.cli`: the command line.
+5. :mod:`trackcalc.iotools`: files: case files, records, terrain tables,
+   the workbook reader, atomic writes;
+6. :mod:`trackcalc.reports`: documents made from the results: the
+   calculation and traction workbooks, the bands sheet, text tables;
+7. :mod:`trackcalc.ui`: plots and widgets (not loaded by ``import trackcalc``);
+8. :mod:`trackcalc.cli`: the command line.
 
 This module is the public API on top of them.
 """

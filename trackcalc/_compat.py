@@ -31,7 +31,7 @@ MOVED: dict[str, tuple[str, ...]] = {
     "performance": ("equations.performance",),
     "case": ("models.case", "core.parameters", "iotools.casefile", "iotools.load"),
     "soildata": ("iotools.datafiles", "iotools.terrain", "iotools.records", "iotools.soiltoml"),
-    "excel": ("iotools.workbook", "iotools.workbook_reader"),
+    "excel": ("reports.workbook", "iotools.workbook_reader"),
     "plotting": ("ui.plotting",),
     "widgets": ("ui.widgets",),
     "soil_widgets": ("ui.soil_widgets",),

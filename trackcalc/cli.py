@@ -254,9 +254,9 @@ def _cmd_run(args, outputs: _Outputs) -> int:
 
     from .iotools.casefile import default_case
     from .iotools.load import load_case
-    from .iotools.tables import format_table
     from .models.case import make_run
     from .models.sweep import sweep
+    from .reports.tables import format_table
 
     node_slip = 0.2
     with warnings.catch_warnings(record=True) as caught:
@@ -296,13 +296,13 @@ def _cmd_run(args, outputs: _Outputs) -> int:
     bands = _run_samples(args, case, models) if args.samples is not None else None
     for out in outputs:
         if out.suffix.lower() == ".xlsx":
-            from .iotools.workbook import write_workbook
+            from .reports.workbook import write_workbook
 
             outputs.write(out, lambda tmp: write_workbook(
                 case, tmp, models=models, slip=case.run.slip, node_slip=node_slip,
                 sinkage=args.sinkage, results=df, bands=bands))
         elif bands is not None:  # a CSV of a sampled run is the band table
-            from .iotools.bandsheet import bands_csv_text
+            from .reports.bandsheet import bands_csv_text
 
             text = bands_csv_text(bands)
             outputs.write(out, lambda tmp, text=text: tmp.write_text(text, encoding="utf-8"))
@@ -370,7 +370,7 @@ def _executor(args):
 def _run_samples(args, case, models):
     """The Monte Carlo bands of ``run --samples``: printed, returned for the -o files."""
     from .analysis.uncertainty import delta_method, monte_carlo
-    from .iotools.tables import format_bands
+    from .reports.tables import format_bands
 
     if args.samples < 1:
         raise CaseFileError(f"--samples {args.samples} must be a whole number >= 1")
@@ -579,14 +579,14 @@ def _write_reports(outputs: _Outputs, comparison, fit=None) -> None:
     for out in outputs:
         suffix = out.suffix.lower()
         if suffix == ".xlsx":
-            from .iotools.fieldbook import write_comparison_workbook, write_traction_workbook
+            from .reports.fieldbook import write_comparison_workbook, write_traction_workbook
 
             if fit is None:
                 outputs.write(out, lambda tmp: write_comparison_workbook(tmp, comparison))
             else:
                 outputs.write(out, lambda tmp: write_traction_workbook(tmp, fit))
         elif suffix == ".csv":
-            from .iotools.fieldbook import write_comparison_csv
+            from .reports.fieldbook import write_comparison_csv
 
             outputs.write(out, lambda tmp: write_comparison_csv(tmp, comparison))
         elif suffix in (".png", ".pdf", ".svg"):

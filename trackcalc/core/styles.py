@@ -1,7 +1,7 @@
 """Colours and line styles of the plotted series, the same in every plot and workbook.
 
 The plots (:mod:`trackcalc.ui.plotting`) and the workbook's native charts
-(:mod:`trackcalc.iotools.workbook`) both read this table, so that a model
+(:mod:`trackcalc.reports.workbook`) both read this table, so that a model
 has one colour wherever it is drawn.  The plots name matplotlib's colour
 cycle (``"C0"``, ...); a workbook needs the colour itself, which
 :data:`CYCLE_HEX` gives for matplotlib's default cycle ("tab10").  Charts

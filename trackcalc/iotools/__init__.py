@@ -1,11 +1,14 @@
-"""Layer 5, input and output: everything that touches a file.
+"""Layer 5, input and output: everything that reads or writes a file, and its format.
 
 :mod:`.datafiles` (the shipped data files), :mod:`.atomic` (writes that
 appear whole or not at all), :mod:`.terrain` (named terrains, Table 4.1),
 :mod:`.records` (bevameter CSV records),
 :mod:`.traction` (measured traction records, CSV or xlsx), :mod:`.casefile` (TOML case files),
-:mod:`.soiltoml` (fitted ``[soil]`` tables), :mod:`.workbook` and
-:mod:`.workbook_reader` (the Excel calculation workbook), :mod:`.load` (a case
-from either kind of file), :mod:`.tables` (plain-text tables).  Units are
-converted at this edge, once, with :mod:`trackcalc.core.units`.
+:mod:`.soiltoml` (fitted ``[soil]`` tables), :mod:`.workbook_format` (the
+calculation workbook's file format, shared by its writer and its reader),
+:mod:`.workbook_reader` (a calculation workbook's inputs read back into a
+case), :mod:`.load` (a case from either kind of file).  Units are converted
+at this edge, once, with :mod:`trackcalc.core.units`.  The documents made
+from results (the workbooks' writers, text tables) are the layer above,
+:mod:`trackcalc.reports`.
 """

@@ -1,9 +1,10 @@
 """Reading a calculation workbook's (possibly edited) Inputs sheet back into a case.
 
 :func:`read_case_from_workbook` reads the Inputs sheet of a workbook that
-:func:`~trackcalc.iotools.workbook.write_workbook` wrote (and a person may
+:func:`~trackcalc.reports.workbook.write_workbook` wrote (and a person may
 have edited) back into a :class:`~trackcalc.models.case.Case`, with the same
-checks and messages as a case file.
+checks and messages as a case file.  What the sheets look like, the writer and
+this reader take from :mod:`.workbook_format`.
 """
 
 from __future__ import annotations
@@ -21,7 +22,17 @@ from ..core.errors import CaseFileError
 from ..core.parameters import PARAMETERS
 from ..models.case import Case
 from .casefile import parse_case
-from .workbook import FORMAT_MARKER, UNCERTAINTY_SHEET, check_node_slip
+from .workbook_format import (
+    CORRELATION_HEADERS,
+    FORMAT_MARKER,
+    FORMAT_PREFIX,
+    INPUTS_SHEET,
+    KEY_HEADER,
+    SD_HEADERS,
+    UNCERTAINTY_SHEET,
+    VALUE_HEADER,
+    check_node_slip,
+)
 
 __all__ = ["read_workbook", "read_case_from_workbook", "WorkbookInputs", "MAX_WORKBOOK_BYTES"]
 
@@ -100,17 +111,18 @@ def read_workbook(path) -> WorkbookInputs:
                                     f"{detail}") from None
 
     wb = load(False)
-    if "Inputs" not in wb.sheetnames:
-        raise CaseFileError(f"{p}: not a workbook written by trackcalc (it has no Inputs "
-                            "sheet); export one with  trackcalc run CASE -o book.xlsx")
-    ws = wb["Inputs"]
+    if INPUTS_SHEET not in wb.sheetnames:
+        raise CaseFileError(f"{p}: not a workbook written by trackcalc (it has no "
+                            f"{INPUTS_SHEET} sheet); export one with  trackcalc run CASE -o "
+                            "book.xlsx")
+    ws = wb[INPUTS_SHEET]
     marker = None
     header = None
     for row in ws.iter_rows(min_row=1, max_row=min(ws.max_row, 30)):
         for c in row:
-            if isinstance(c.value, str) and c.value.startswith("trackcalc-workbook/"):
+            if isinstance(c.value, str) and c.value.startswith(FORMAT_PREFIX):
                 marker = c.value
-            if c.value == "key" and header is None:
+            if c.value == KEY_HEADER and header is None:
                 header = c.row
     if marker is None:
         raise CaseFileError(f"{p}: not a workbook written by trackcalc (its Inputs sheet has "
@@ -118,12 +130,14 @@ def read_workbook(path) -> WorkbookInputs:
     if marker != FORMAT_MARKER:
         raise CaseFileError(f"{p}: workbook format {marker!r} is not {FORMAT_MARKER!r}; it was "
                             "written by another version of trackcalc")
+    no_header = (f"{p}: the {INPUTS_SHEET} sheet has no header row with {KEY_HEADER!r} and "
+                 f"{VALUE_HEADER!r}")
     if header is None:
-        raise CaseFileError(f"{p}: the Inputs sheet has no header row with 'key' and 'value'")
+        raise CaseFileError(no_header)
     heads = {c.value: c.column for c in ws[header] if isinstance(c.value, str)}
-    if "key" not in heads or "value" not in heads:
-        raise CaseFileError(f"{p}: the Inputs sheet has no header row with 'key' and 'value'")
-    kcol, vcol = heads["key"], heads["value"]
+    if KEY_HEADER not in heads or VALUE_HEADER not in heads:
+        raise CaseFileError(no_header)
+    kcol, vcol = heads[KEY_HEADER], heads[VALUE_HEADER]
     kinds = {f"{q.table}.{q.key}": q.kind for q in PARAMETERS}
     raw: dict[str, dict] = {"soil": {}, "vehicle": {}, "track": {}, "run": {}}
     cells, seen = {}, set()
@@ -143,7 +157,7 @@ def read_workbook(path) -> WorkbookInputs:
         v = cell.value
         if isinstance(v, str) and v.startswith("="):
             if cached is None:
-                cached = load(True)["Inputs"]
+                cached = load(True)[INPUTS_SHEET]
             v = cached[cell.coordinate].value
             if v is None:
                 raise CaseFileError(f"{p}: {key} (cell Inputs!{cell.coordinate}) is a formula "
@@ -196,10 +210,10 @@ def _read_uncertainty(p, book, raw) -> None:
     mode = None
     for r in range(1, ws.max_row + 1):
         a, b = ws.cell(row=r, column=1).value, ws.cell(row=r, column=2).value
-        if a == "key" and b == "sd":
+        if (a, b) == SD_HEADERS[:2]:
             mode = "sd"
             continue
-        if a == "pair" and b == "correlation":
+        if (a, b) == CORRELATION_HEADERS:
             mode = "correlation"
             continue
         if mode is None or not isinstance(a, str) or not a.strip() or b is None:

@@ -49,9 +49,9 @@ from ..core.errors import CaseFileError, TrackcalcError
 from ..core.parameters import MODEL_NAMES
 from ..iotools.casefile import default_case
 from ..iotools.load import load_case
-from ..iotools.workbook import build_workbook
 from ..iotools.workbook_reader import read_workbook
 from ..models import Case, contact_profile
+from ..reports.workbook import build_workbook
 from .widgets import ModelExplorer, _button
 
 __all__ = ["ENV_CASE", "NOTEBOOK", "INSTALL_HINT", "DEFAULT_PORT", "MODEL_LABELS",

@@ -39,8 +39,8 @@ from ..fitting import SURFACES
 from ..iotools.atomic import write_atomic
 from ..iotools.casefile import default_case, default_case_text, parse_case
 from ..iotools.soiltoml import case_text, soil_toml
-from ..iotools.workbook import EXPLORER_MARK, write_workbook
 from ..models import sweep
+from ..reports.workbook import EXPLORER_MARK, write_workbook
 from .plotting import follow_lines
 from .widgets import (
     _MIME_TOML,

@@ -47,8 +47,8 @@ from matplotlib.figure import Figure
 
 from ..core.errors import InputError, TrackcalcError
 from ..core.parameters import EXIT_RULES, SINKAGE_MODES, parameter
-from ..iotools.workbook import EXPLORER_MARK, write_workbook
 from ..models import contact_profile, sweep
+from ..reports.workbook import EXPLORER_MARK, write_workbook
 from .plotting import (
     FastRedraw,
     contact_line_data,

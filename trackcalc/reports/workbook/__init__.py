@@ -45,29 +45,36 @@ from typing import Any
 
 import numpy as np
 
-from ..core.errors import CaseFileError
-from ..core.parameters import MODEL_NAMES, PARAMETERS, SINKAGE_MODES
-from ..core.styles import MODEL_DASHES, QUANTITY_STYLES, model_hex
-from ..core.version import __version__
-from ..equations.contact import shear_displacement
-from ..equations.drive import friction_drive_limit
-from ..equations.geometry import tilt_angle
-from ..equations.performance import tractive_efficiency
-from ..equations.pressure import linear_contact, trapezoid_pressure, uniform_pressure
-from ..equations.profiles import flexible_profile, rigid_profile
-from ..equations.resistance import compaction_resistance, track_compaction_resistance
-from ..equations.soil import (
+from ...core.errors import CaseFileError
+from ...core.parameters import MODEL_NAMES, PARAMETERS, SINKAGE_MODES
+from ...core.styles import MODEL_DASHES, QUANTITY_STYLES, model_hex
+from ...core.version import __version__
+from ...equations.contact import shear_displacement
+from ...equations.drive import friction_drive_limit
+from ...equations.geometry import tilt_angle
+from ...equations.performance import tractive_efficiency
+from ...equations.pressure import linear_contact, trapezoid_pressure, uniform_pressure
+from ...equations.profiles import flexible_profile, rigid_profile
+from ...equations.resistance import compaction_resistance, track_compaction_resistance
+from ...equations.soil import (
     bekker_modulus,
     bekker_pressure,
     bekker_sinkage,
     shear_stress_development,
 )
-from ..models.case import Case, make_run
-from ..models.results import internal_terms, track_internal_resistance
-from ..models.sweep import sweep
-from .atomic import write_atomic
-from .bandsheet import write_bands_sheet
-from .sheetlayout import (  # noqa: F401 - the layout helpers, also used by fieldbook
+from ...iotools.atomic import write_atomic
+from ...iotools.workbook_format import (
+    FORMAT_MARKER,
+    INPUT_NAMES,
+    RUN_ROWS,
+    UNCERTAINTY_SHEET,
+    check_node_slip,
+)
+from ...models.case import Case, make_run
+from ...models.results import internal_terms, track_internal_resistance
+from ...models.sweep import sweep
+from ..bandsheet import write_bands_sheet
+from ..sheetlayout import (  # noqa: F401 - the layout helpers, also used by fieldbook
     _CHART_COLS,
     _CHART_ROWS,
     _CHART_SIZE,
@@ -92,10 +99,6 @@ __all__ = [
     "INPUT_NAMES",
 ]
 
-#: Written on the Inputs sheet; :func:`~trackcalc.iotools.workbook_reader.read_workbook`
-#: requires it.
-FORMAT_MARKER = "trackcalc-workbook/1"
-
 #: Equal intervals of the trapezoid rule per contact interval of a node sheet
 #: (the flexible track has up to four: front arc, two span pieces, rear arc).
 NODE_INTERVALS = {"trapezoidal": 400, "rigid": 400, "flexible": 200}
@@ -111,22 +114,6 @@ EXACT_RTOL = 1e-9
 _SHEET_TITLES = {"uniform": "Uniform", "trapezoidal": "Trapezoidal", "rigid": "Rigid",
                  "flexible": "Flexible"}
 _PREFIX = {"uniform": "uf", "trapezoidal": "tz", "rigid": "rg", "flexible": "fx"}
-
-#: Run options stored on the Inputs sheet beside the case parameters:
-#: (key, symbol, description, unit, range text).
-_RUN_ROWS = (
-    ("run.models", "", "models to compute, comma-separated (" + ", ".join(MODEL_NAMES) + ")",
-     "", "names"),
-    ("run.slip_start", "i_0", "first slip of the sweep", "-", "[0, 1]"),
-    ("run.slip_stop", "i_1", "last slip of the sweep", "-", "[0, 1]"),
-    ("run.slip_num", "", "number of slips in the sweep", "", "whole number >= 1"),
-    ("run.node_slip", "i_n", "slip of the node-by-node sheets (empty: no node sheets)", "-",
-     "[0, 1]"),
-)
-
-#: Defined name of each Inputs key (``in_`` + the key; run options by their name).
-INPUT_NAMES = {f"{p.table}.{p.key}": f"in_{p.key}" for p in PARAMETERS}
-INPUT_NAMES.update({key: "in_" + key.split(".", 1)[1] for key, *_ in _RUN_ROWS})
 
 
 @dataclass(frozen=True)
@@ -430,7 +417,7 @@ def _write_inputs(w: _Writer, ws, case: Case, node_slip):
     run_values = {"run.models": ", ".join(run.models), "run.slip_start": run.slip_start,
                   "run.slip_stop": run.slip_stop, "run.slip_num": run.slip_num,
                   "run.node_slip": node_slip}
-    for key, sym, desc, unit, rng in _RUN_ROWS:
+    for key, sym, desc, unit, rng in RUN_ROWS:
         rows.append((key, sym, desc, run_values[key], unit, rng, "run options of this export",
                      None))
     r = hrow + 1
@@ -487,10 +474,6 @@ def _write_inputs(w: _Writer, ws, case: Case, node_slip):
     _fit_row_heights(ws, range(first, last + 1), "CDFGH")
     ws.freeze_panes = ws.cell(row=hrow + 1, column=1)
     _page_setup(ws, f"A1:H{last}", title_rows=f"{hrow}:{hrow}")
-
-
-#: The sheet of a case's uncertain inputs (standard deviations, correlations).
-UNCERTAINTY_SHEET = "Uncertainty"
 
 
 def _write_uncertainty(w: _Writer, ws, case: Case):
@@ -1738,15 +1721,6 @@ def _write_about(w: _Writer, ws, case, models, slips, node_slip, sinkage_note, s
 # public API
 # ---------------------------------------------------------------------------
 
-def check_node_slip(node_slip):
-    if node_slip is None:
-        return None
-    if isinstance(node_slip, bool) or not isinstance(node_slip, (int, float, np.floating)) \
-            or not np.isfinite(node_slip) or not 0.0 <= float(node_slip) <= 1.0:
-        raise CaseFileError(f"node_slip = {node_slip!r} must be a number in [0, 1]")
-    return float(node_slip)
-
-
 def build_workbook(case: Case, models=None, slip=None, node_slip=0.2, sinkage=None,
                    results=None) -> Book:
     """Build the calculation workbook in memory (see :func:`write_workbook`).
@@ -1849,7 +1823,7 @@ def write_workbook(case: Case, path, models=None, slip=None, node_slip=0.2, sink
     bands : Bands, optional
         Monte Carlo bands of the case (:func:`trackcalc.analysis.uncertainty.monte_carlo`):
         adds a Bands sheet and its chart before About
-        (:func:`trackcalc.iotools.bandsheet.write_bands_sheet`) [-]
+        (:func:`trackcalc.reports.bandsheet.write_bands_sheet`) [-]
 
     Returns
     -------

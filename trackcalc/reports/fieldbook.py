@@ -44,7 +44,7 @@ from ..core.errors import CaseFileError
 from ..core.styles import CYCLE_HEX, model_hex
 from ..core.version import __version__
 from ..fitting.bevameter import _display
-from .atomic import write_atomic
+from ..iotools.atomic import write_atomic
 from .sheetlayout import _chart_grid, _col, _page_setup, _scatter, _series
 from .workbook import _LINE_HEIGHT, _value_format, _wrapped_lines
 

@@ -21,8 +21,8 @@ from ..core.errors import InputError
 from ..core.parameters import parameter
 from ..equations.soil import mohr_coulomb_shear_strength, rubber_friction_limit
 from ..fitting import FitResult, ShearFit, SinkageFit
-from .records import SinkageRecords
-from .terrain import table_4_1, table_4_1_at
+from ..iotools.records import SinkageRecords
+from ..iotools.terrain import table_4_1, table_4_1_at
 
 __all__ = ["Column", "COLUMNS", "CLI_COLUMNS", "format_table", "format_records",
            "format_plate_fits", "format_two_plate", "format_record_fits",
