@@ -116,7 +116,7 @@ def read_csv(path, cut_rows: list | None = None):
     return p, tuple(comments), header, rows, delimiter == ";"
 
 
-class _Columns:
+class RecordColumns:
     """Find a file's columns by quantity and convert their cells to SI."""
 
     def __init__(self, path, header, decimal_comma=False):
@@ -318,7 +318,7 @@ def read_sinkage_csv(path, min_plate_sizes=1) -> SinkageRecords:
     (['A', 'B', 'C'], [0.05, 0.1, 0.15])
     """
     p, comments, header, rows, decimal_comma = read_csv(path)
-    cols = _Columns(p, header, decimal_comma)
+    cols = RecordColumns(p, header, decimal_comma)
     z_col = cols.find("sinkage", _LENGTH)
     p_col = cols.find("pressure", _PRESSURE)
     w_col = cols.find("width", _LENGTH, required=False)
@@ -475,7 +475,7 @@ def read_shear_csv(path) -> ShearRecords:
     ['p10', 'p20', 'p30', 'p40']
     """
     p, comments, header, rows, decimal_comma = read_csv(path)
-    cols = _Columns(p, header, decimal_comma)
+    cols = RecordColumns(p, header, decimal_comma)
     p_col = cols.find("normal_pressure", _PRESSURE)
     j_col = cols.find("displacement", _LENGTH)
     t_col = cols.find("shear_stress", _PRESSURE)

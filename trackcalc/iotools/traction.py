@@ -22,7 +22,7 @@ import numpy as np
 
 from ..core.errors import InputError
 from ..core.units import parse_number
-from .records import RecordFileError, _Columns, read_csv
+from .records import RecordColumns, RecordFileError, read_csv
 
 __all__ = ["TractionRecords", "read_traction_records", "FORCE_QUANTITIES"]
 
@@ -193,7 +193,7 @@ _FORCE_NAME = re.compile(r"(drawbar_pull|tractive_effort)(_per_track)?(?:_(.*))?
 
 def _columns(p, header):
     """Slip, force and optional columns of a header: (index, name, factor) each."""
-    cols = _Columns(p, header)  # checks that no column appears twice
+    cols = RecordColumns(p, header)  # checks that no column appears twice
     line, names = header
     slip, forces, optional = [], {}, {}
     for i, name in enumerate(names):

@@ -18,7 +18,7 @@ import numpy as np
 from ..analysis.uncertainty import STATISTICS, Bands
 from ..core.styles import MODEL_DASHES, model_hex
 from ..core.version import __version__
-from .sheetlayout import _CHART_COLS, _chart_grid, _page_setup, _scatter, _series
+from .sheetlayout import CHART_COLS, chart_grid, page_setup, scatter, series
 
 __all__ = ["write_bands_sheet", "bands_csv_text", "BAND_COLUMNS"]
 
@@ -121,20 +121,20 @@ def write_bands_sheet(wb, bands: Bands, title: str = "Bands"):
     # the chart: the drawbar pull's median and 95 % band per model
     xs = [t["slip"].to_numpy()]
     ys = [t[f"drawbar_pull_N_{s}"].to_numpy() / 1e3 for s in ("q025", "q975")]
-    ch = _scatter("Drawbar pull: median and 95 % band", "F_h [kN]", xs, ys)
+    ch = scatter("Drawbar pull: median and 95 % band", "F_h [kN]", xs, ys)
     col_med = 3 + STATISTICS.index("q500")
     for n, (m, (first, last)) in enumerate(blocks.items()):
         colour = model_hex(m, n)
-        ch.series.append(_series(ws, col_med, 2, first, last, f"{m} median", colour,
+        ch.series.append(series(ws, col_med, 2, first, last, f"{m} median", colour,
                                  MODEL_DASHES.get(m, "solid")))
         for s in ("q025", "q975"):
-            ser = _series(ws, 3 + STATISTICS.index(s), 2, first, last,
+            ser = series(ws, 3 + STATISTICS.index(s), 2, first, last,
                           f"{m} {_STAT_TEXT[s]}", colour, "dash")
             ser.graphicalProperties.line.width = 12700  # 1 pt: the band's edges
             ch.series.append(ser)
     chart_ws = wb.create_sheet(f"{title} chart")
-    area, breaks = _chart_grid(chart_ws, [ch])
-    _page_setup(chart_ws, area, row_breaks=breaks)
-    last_col = ws.cell(1, max(len(heads), 2 * _CHART_COLS // 2)).column_letter
-    _page_setup(ws, f"A1:{last_col}{row}", title_rows=f"{header_row}:{header_row}")
+    area, breaks = chart_grid(chart_ws, [ch])
+    page_setup(chart_ws, area, row_breaks=breaks)
+    last_col = ws.cell(1, max(len(heads), 2 * CHART_COLS // 2)).column_letter
+    page_setup(ws, f"A1:{last_col}{row}", title_rows=f"{header_row}:{header_row}")
     return ws

@@ -45,7 +45,7 @@ from ..core.styles import CYCLE_HEX, model_hex
 from ..core.version import __version__
 from ..fitting.bevameter import _display
 from ..iotools.atomic import write_atomic
-from .sheetlayout import _chart_grid, _col, _page_setup, _scatter, _series
+from .sheetlayout import chart_grid, column_letter, page_setup, scatter, series
 from .workbook import _LINE_HEIGHT, _value_format, _wrapped_lines
 
 __all__ = ["write_comparison_workbook", "write_traction_workbook", "write_comparison_csv",
@@ -158,14 +158,14 @@ def _start(ws, widths, freeze=None):
     The print area, page setup and footer follow at the end (:func:`_finish`).
     """
     for j, wd in enumerate(widths, start=1):
-        ws.column_dimensions[_col(j)].width = wd
+        ws.column_dimensions[column_letter(j)].width = wd
     if freeze:
         ws.freeze_panes = freeze
     ws.sheet_properties.pageSetUpPr.fitToPage = True
 
 
 def _finish(ws, area, **kw):
-    _page_setup(ws, area, **kw)
+    page_setup(ws, area, **kw)
     ws.oddFooter.left.text = "trackcalc field-test report"
 
 
@@ -209,7 +209,7 @@ def _records_sheet(ws, points, variants):
     measured = (points["measured_N"].to_numpy(dtype=float) / 1e3).tolist()
     model = [(v.comparison.points[f"{v.model}_N"].to_numpy(dtype=float) / 1e3).tolist()
              for v in variants]
-    cols = [(_col(6 + 2 * k + 1)) for k in range(len(variants))]
+    cols = [(column_letter(6 + 2 * k + 1)) for k in range(len(variants))]
     for i in range(n):
         r = i + 4
         row = [test[i], line[i], cells(slip[i], "slip"), cells(weight[i], "kn"), quantity[i],
@@ -217,7 +217,7 @@ def _records_sheet(ws, points, variants):
         for k, c in enumerate(cols):
             row += [cells(model[k][i], "kn"), cells(f"=F{r}-{c}{r}", "kn")]
         ws.append(row)
-    _finish(ws, f"A1:{_col(ncols)}{3 + printed}", title_rows="3:3")
+    _finish(ws, f"A1:{column_letter(ncols)}{3 + printed}", title_rows="3:3")
     return 4, 3 + n
 
 
@@ -295,7 +295,7 @@ def _chart_data_sheet(ws, points, variants):
                 r += 1
             blocks[(q, float(w))] = (first, r - 1, k, n)
     # like Records, it prints its first PRINT_RECORDS rows: the charts are the print of it
-    _finish(ws, f"A1:{_col(len(heads))}{max(min(r - 1, 3 + PRINT_RECORDS), 3)}",
+    _finish(ws, f"A1:{column_letter(len(heads))}{max(min(r - 1, 3 + PRINT_RECORDS), 3)}",
             title_rows="3:3")
     return blocks
 
@@ -340,7 +340,7 @@ def _charts_sheet(ws, ws_data, ws_curves, points, variants, blocks, curve_rows, 
         ys = [sel["measured_N"] / 1e3] + [c[f"{q}_N"] / 1e3 for c in cv]
         xs = [sel["slip"]] + [c["slip"] for c in cv]
         name = _QUANTITY_TEXT[q]
-        ch = _scatter(f"{name.rsplit(' ', 1)[0]}: measured ({_every(k, n)}), models",
+        ch = scatter(f"{name.rsplit(' ', 1)[0]}: measured ({_every(k, n)}), models",
                       f"{name} [kN]", xs, ys)
         ch.legend.position = "r"
         for j, (w, (first, last, _, _)) in enumerate(sorted(qb.items())):
@@ -353,12 +353,12 @@ def _charts_sheet(ws, ws_data, ws_curves, points, variants, blocks, curve_rows, 
                 first, last = curve_rows[(v.label, w)]
                 dash = v.dash if len(weights) == 1 else _WEIGHT_DASHES[j % len(_WEIGHT_DASHES)]
                 label = v.curve_label + (f", {w / 1e3:g} kN" if len(weights) > 1 else "")
-                ch.series.append(_series(ws_curves, curve_col[q], 3, first, last, label,
+                ch.series.append(series(ws_curves, curve_col[q], 3, first, last, label,
                                          v.colour, dash))
         charts.append(ch)
         res = [v.comparison.points.loc[sel.index, f"{v.model}_residual_N"] / 1e3
                for v in variants]
-        rch = _scatter(f"{name.rsplit(' ', 1)[0]}: residual ({_every(k, n)})",
+        rch = scatter(f"{name.rsplit(' ', 1)[0]}: residual ({_every(k, n)})",
                        "measured − model [kN]", [sel["slip"]], res)
         rch.legend.position = "r"
         rch.y_axis.crosses = "autoZero"
@@ -373,7 +373,7 @@ def _charts_sheet(ws, ws_data, ws_curves, points, variants, blocks, curve_rows, 
             rch.legend.legendEntry = [LegendEntry(idx=i, delete=True)
                                       for i in range(len(rch.series)) if i % len(qb)]
         charts.append(rch)
-    area, breaks = _chart_grid(ws, charts)
+    area, breaks = chart_grid(ws, charts)
     _finish(ws, area, row_breaks=breaks)
     return charts
 
@@ -414,7 +414,7 @@ class _Summary:
         n = max(_wrapped_lines(text, self._text_width), _wrapped_lines(label, 30, bold=True))
         self.append([self.cells(label, "boldtop"), self.cells(text, "warn" if warn else "wrap")],
                     n)
-        self.ws.merged_cells.add(self._range(f"B{self.row}:{_col(_SUMMARY_COLS)}{self.row}"))
+        self.ws.merged_cells.add(self._range(f"B{self.row}:{column_letter(_SUMMARY_COLS)}{self.row}"))
 
     def header(self, heads):
         n = max(_wrapped_lines(h, wd, bold=True) for h, wd in zip(heads, _SUMMARY_WIDTHS,
@@ -490,7 +490,7 @@ def _build(path, title, note, summary_rows, points, variants, what):
     s.blank()
     s.item("sheets", _SHEETS_TEXT)
     _about_rows(s)
-    _finish(ws_sum, f"A1:{_col(_SUMMARY_COLS)}{s.row}", landscape=False)
+    _finish(ws_sum, f"A1:{column_letter(_SUMMARY_COLS)}{s.row}", landscape=False)
     _records_sheet(ws_rec, points, variants)
     curve_rows = _curves_sheet(ws_curves, variants)
     blocks = _chart_data_sheet(ws_data, points, variants)

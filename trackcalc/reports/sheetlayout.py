@@ -13,14 +13,18 @@ import math
 
 import numpy as np
 
+__all__ = ["column_letter", "page_setup", "nice_axis", "axis_format", "scatter", "series",
+           "CHART_SIZE", "CHART_COLS", "CHART_ROWS", "chart_grid"]
 
-def _col(index: int) -> str:
+
+def column_letter(index: int) -> str:
+    """The letters of a column, from its number (1 is ``A``, 27 is ``AA``)."""
     from openpyxl.utils import get_column_letter
 
     return get_column_letter(index)
 
 
-def _page_setup(ws, area, landscape=True, title_rows=None, title_cols=None, fit_width=1,
+def page_setup(ws, area, landscape=True, title_rows=None, title_cols=None, fit_width=1,
                 row_breaks=()):
     """How a sheet prints: its print area, A4, fit to ``fit_width`` pages wide.
 
@@ -51,7 +55,7 @@ def _page_setup(ws, area, landscape=True, title_rows=None, title_cols=None, fit_
     ws.oddFooter.right.text = "page &P of &N"
 
 
-def _nice_axis(lo: float, hi: float, ticks: int = 6):
+def nice_axis(lo: float, hi: float, ticks: int = 6):
     """Axis bounds and major unit around the data ``[lo, hi]``: steps 1, 2, 2.5, 5 × 10^k.
 
     The bounds are the data's, rounded out to whole steps, and include 0 when the
@@ -75,7 +79,7 @@ def _nice_axis(lo: float, hi: float, ticks: int = 6):
     return float(f"{amin:.12g}"), float(f"{amax:.12g}"), float(f"{step:.12g}")
 
 
-def _axis_format(step: float, percent=False) -> str:
+def axis_format(step: float, percent=False) -> str:
     """A tick-label format with the decimals that the major unit needs."""
     if percent:
         step *= 100.0
@@ -85,13 +89,13 @@ def _axis_format(step: float, percent=False) -> str:
     return ("0" + ("." + "0" * decimals if decimals else "")) + ("%" if percent else "")
 
 
-def _scatter(title, y_title, xs, ys, y_percent=False):
+def scatter(title, y_title, xs, ys, y_percent=False):
     """A scatter chart with lines, its axes fitted to the data ``xs``, ``ys``."""
     from openpyxl.chart import ScatterChart
 
     ch = ScatterChart()
     ch.title = title
-    ch.height, ch.width = _CHART_SIZE
+    ch.height, ch.width = CHART_SIZE
     ch.x_axis.title = "slip i [%]"
     ch.y_axis.title = y_title
     ch.x_axis.delete = False
@@ -100,15 +104,16 @@ def _scatter(title, y_title, xs, ys, y_percent=False):
     for axis, data, pct in ((ch.x_axis, xs, True), (ch.y_axis, ys, y_percent)):
         data = np.concatenate([np.asarray(d, dtype=float).ravel() for d in data])
         data = data[np.isfinite(data)]
-        amin, amax, step = _nice_axis(data.min(), data.max()) if data.size else (0, 1, 0.2)
+        amin, amax, step = nice_axis(data.min(), data.max()) if data.size else (0, 1, 0.2)
         axis.scaling.min, axis.scaling.max, axis.majorUnit = amin, amax, step
-        axis.number_format = _axis_format(step, pct)
+        axis.number_format = axis_format(step, pct)
     ch.x_axis.axPos = "b"
     ch.x_axis.crosses = "min"  # the slip axis at the bottom, also below negative forces
     return ch
 
 
-def _series(ws, col_y, col_x, first, last, title, colour, dash):
+def series(ws, col_y, col_x, first, last, title, colour, dash):
+    """A chart line of the rows ``first`` to ``last`` of two columns of ``ws``, 2.25 pt wide."""
     from openpyxl.chart import Reference, Series
 
     xs = Reference(ws, min_col=col_x, min_row=first, max_row=last)
@@ -124,17 +129,17 @@ def _series(ws, col_y, col_x, first, last, title, colour, dash):
 
 
 #: Chart size (height, width) [cm], and the layout of the Charts sheet: two charts side
-#: by side, every chart row _CHART_ROWS rows high, two chart rows to a printed page.
-_CHART_SIZE = (9.0, 16.0)
+#: by side, every chart row CHART_ROWS rows high, two chart rows to a printed page.
+CHART_SIZE = (9.0, 16.0)
 
 
-_CHART_COLS = 10  # columns of the default width per chart (16.9 cm)
+CHART_COLS = 10  # columns of the default width per chart (16.9 cm)
 
 
-_CHART_ROWS = 19  # rows of the default height per chart row (10 cm)
+CHART_ROWS = 19  # rows of the default height per chart row (10 cm)
 
 
-def _chart_grid(ws, charts):
+def chart_grid(ws, charts):
     """Anchor ``charts`` on ``ws`` two to a row; return the print area and the page breaks.
 
     Two chart rows to a page: a page break after every second one, a row above
@@ -142,10 +147,10 @@ def _chart_grid(ws, charts):
     frame on the page before).
     """
     for n, ch in enumerate(charts):
-        r = 3 + _CHART_ROWS * (n // 2)
-        c = 1 + _CHART_COLS * (n % 2)
-        ws.add_chart(ch, f"{_col(c)}{r}")
+        r = 3 + CHART_ROWS * (n // 2)
+        c = 1 + CHART_COLS * (n % 2)
+        ws.add_chart(ch, f"{column_letter(c)}{r}")
     chart_rows = (len(charts) + 1) // 2
-    last_row = 2 + _CHART_ROWS * chart_rows
-    breaks = [1 + _CHART_ROWS * k for k in range(2, chart_rows, 2)]
-    return f"A1:{_col(2 * _CHART_COLS)}{last_row}", breaks
+    last_row = 2 + CHART_ROWS * chart_rows
+    breaks = [1 + CHART_ROWS * k for k in range(2, chart_rows, 2)]
+    return f"A1:{column_letter(2 * CHART_COLS)}{last_row}", breaks

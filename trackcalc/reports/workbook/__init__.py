@@ -74,18 +74,7 @@ from ...models.case import Case, make_run
 from ...models.results import internal_terms, track_internal_resistance
 from ...models.sweep import sweep
 from ..bandsheet import write_bands_sheet
-from ..sheetlayout import (  # noqa: F401 - the layout helpers, also used by fieldbook
-    _CHART_COLS,
-    _CHART_ROWS,
-    _CHART_SIZE,
-    _axis_format,
-    _chart_grid,
-    _col,
-    _nice_axis,
-    _page_setup,
-    _scatter,
-    _series,
-)
+from ..sheetlayout import chart_grid, column_letter, page_setup, scatter, series
 
 __all__ = [
     "write_workbook",
@@ -287,7 +276,7 @@ class _Writer:
     def name(self, name: str, ws, row: int, col: int):
         from openpyxl.workbook.defined_name import DefinedName
 
-        ref = f"'{ws.title}'!${_col(col)}${row}"
+        ref = f"'{ws.title}'!${column_letter(col)}${row}"
         self.wb.defined_names[name] = DefinedName(name, attr_text=ref)
 
     def range_name(self, name: str, ws, col: str, first: int, last: int):
@@ -437,7 +426,7 @@ def _write_inputs(w: _Writer, ws, case: Case, node_slip):
         used.style = "trackcalc solver value"
         used.number_format = _value_format(v)
         w.name(INPUT_NAMES[key], ws, r, _VALUE_COL)
-        ref = f"{_col(_VALUE_COL)}{r}"
+        ref = f"{column_letter(_VALUE_COL)}{r}"
         if p is not None:
             spec = _validation(p, ref)
             text = f"{p.description}; {p.range_text()} {p.si_unit}".strip()
@@ -461,7 +450,7 @@ def _write_inputs(w: _Writer, ws, case: Case, node_slip):
             dv.add(ref)
         r += 1
     last = r - 1
-    vcol, ucol = _col(_VALUE_COL), _col(_USED_COL)
+    vcol, ucol = column_letter(_VALUE_COL), column_letter(_USED_COL)
     w.formula(ws, 4, 2,
               f'=IF(SUMPRODUCT((({vcol}{first}:{vcol}{last})<>({ucol}{first}:{ucol}{last}))*1)'
               f'=0,"{_STATUS_OK}","{_STATUS_STALE}")', _status_check())
@@ -473,7 +462,7 @@ def _write_inputs(w: _Writer, ws, case: Case, node_slip):
         ws.column_dimensions[col].width = width
     _fit_row_heights(ws, range(first, last + 1), "CDFGH")
     ws.freeze_panes = ws.cell(row=hrow + 1, column=1)
-    _page_setup(ws, f"A1:H{last}", title_rows=f"{hrow}:{hrow}")
+    page_setup(ws, f"A1:H{last}", title_rows=f"{hrow}:{hrow}")
 
 
 def _write_uncertainty(w: _Writer, ws, case: Case):
@@ -511,7 +500,7 @@ def _write_uncertainty(w: _Writer, ws, case: Case):
         c.number_format = "0.000000"
     for col, width in zip("ABC", (34, 16, 14), strict=True):
         ws.column_dimensions[col].width = width
-    _page_setup(ws, f"A1:C{row}", landscape=False)
+    page_setup(ws, f"A1:C{row}", landscape=False)
 
 
 #: Formula of Wong's internal resistance per track (docs/model.md, D32): the
@@ -562,7 +551,7 @@ def _write_acting_inputs(w: _Writer, ws, case: Case, hrow: int):
         ws.cell(row=k, column=col + 3, value=how).alignment = Alignment(wrap_text=True,
                                                                          vertical="top")
     for j, width in zip(range(col, col + 4), (30, 14, 7, 44), strict=True):
-        ws.column_dimensions[_col(j)].width = width
+        ws.column_dimensions[column_letter(j)].width = width
 
 
 # ---------------------------------------------------------------------------
@@ -688,7 +677,7 @@ def _write_uniform(w: _Writer, ws, case: Case, df):
         w.value(ws, row, 1, float(ii), fmt="0.000", style="Input")
         letters = {L: f"{L}{row}" for L in "ABCDEFGHIJKLMNOPQ"}
         for j, (_, text, fmt) in enumerate(cols[1:], start=2):
-            L = _col(j)
+            L = column_letter(j)
             ex = expected[L][n]
             ex = str(ex) if L == "Q" else float(ex)
             chk = Check(ex) if L == "Q" else Check(ex, atol=1e-13 * scale[L])
@@ -696,11 +685,11 @@ def _write_uniform(w: _Writer, ws, case: Case, df):
     ws.freeze_panes = ws.cell(row=first, column=2)
     ws.column_dimensions["A"].width = 32
     for j in range(2, len(cols) + 1):
-        ws.column_dimensions[_col(j)].width = 13
+        ws.column_dimensions[column_letter(j)].width = 13
     ws.row_dimensions[hrow].height = _LINE_HEIGHT * max(
         _wrapped_lines(h, 13, bold=True) for h, _, _ in cols[1:]) + 2
     last = first + len(i) - 1
-    _page_setup(ws, f"A1:{_col(len(cols))}{last}", title_rows=f"{hrow}:{hrow}")
+    page_setup(ws, f"A1:{column_letter(len(cols))}{last}", title_rows=f"{hrow}:{hrow}")
     return {"first": first, "last": first + len(i) - 1,
             "cols": {"slip": "A", "tractive_effort_N": "I", "external_resistance_N": "J",
                      "internal_resistance_N": "K", "motion_resistance_N": "L",
@@ -981,7 +970,7 @@ def _write_node_table(w: _Writer, ws, row, case, nodes: _Nodes, comp, pre, slip_
                   fmt="#,##0.000")
     widths = (7, 22, 12, 14, 14, 12, 12, 14, 14, 14, 13, 16, 18, 16, 14)
     for j, wd in enumerate(widths, start=1):
-        ws.column_dimensions[_col(j)].width = wd
+        ws.column_dimensions[column_letter(j)].width = wd
     return first, last
 
 
@@ -1439,7 +1428,7 @@ def _node_sheet(w: _Writer, ws, case: Case, model: str, slip: float, sinkage):
                 "the whole table, clear or extend the print area.")
     ws["A4"].font = Font(italic=True)
     width = 15 if model == "trapezoidal" else 14
-    _page_setup(ws, f"A1:{_col(width)}{first + shown - 1}", row_breaks=[r - 1])
+    page_setup(ws, f"A1:{column_letter(width)}{first + shown - 1}", row_breaks=[r - 1])
     w.tolerances[ws.title] = tol
     return tol
 
@@ -1532,7 +1521,7 @@ def _write_results(w: _Writer, ws, case, frames, uniform_layout):
         for j, (key, head) in enumerate(_CHART_HEADERS):
             w.header(ws, label_row + 1, col + j, head)
             kn_cols[key] = col + j
-            src_col = _col(col + offset[key])
+            src_col = column_letter(col + offset[key])
             factor = 1.0 if key == "slip" else 1e-3
             vals = df[key].to_numpy(dtype=float) * factor
             values[key] = vals
@@ -1546,7 +1535,7 @@ def _write_results(w: _Writer, ws, case, frames, uniform_layout):
         blocks[model] = _ResultBlock(col, first, last, kn_first, kn_first + len(df) - 1,
                                      kn_cols, values)
         for j in range(width):
-            ws.column_dimensions[_col(col + j)].width = 13
+            ws.column_dimensions[column_letter(col + j)].width = 13
         col += width + 1
     ws.row_dimensions[4].height = 45
     for cell in ws[4]:
@@ -1555,8 +1544,8 @@ def _write_results(w: _Writer, ws, case, frames, uniform_layout):
         ws.row_dimensions[b.kn_first - 1].height = 45
     ws.freeze_panes = "A5"
     # one page per model: its table in N (the kN chart data below it is left out)
-    areas = [f"{_col(b.col)}1:{_col(b.col + width - 1)}{b.last}" for b in blocks.values()]
-    _page_setup(ws, areas, title_rows="3:4")
+    areas = [f"{column_letter(b.col)}1:{column_letter(b.col + width - 1)}{b.last}" for b in blocks.values()]
+    page_setup(ws, areas, title_rows="3:4")
     return blocks
 
 
@@ -1568,32 +1557,32 @@ def _write_charts(ws_chart, ws_res, blocks):
     charts = []
     for model, b in blocks.items():
         keys = ("tractive_effort_N", "motion_resistance_N", "drawbar_pull_N")
-        ch = _scatter(f"{model}: tractive effort, motion resistance and drawbar pull",
+        ch = scatter(f"{model}: tractive effort, motion resistance and drawbar pull",
                       "force [kN]", [b.values["slip"]], [b.values[k] for k in keys])
         for key, name in zip(keys, ("tractive effort F_t", "motion resistance R_r",
                                     "drawbar pull F_h"), strict=True):
             colour, dash = QUANTITY_STYLES[key]
-            ch.series.append(_series(ws_res, b.kn_cols[key], b.kn_cols["slip"], b.kn_first,
+            ch.series.append(series(ws_res, b.kn_cols[key], b.kn_cols["slip"], b.kn_first,
                                      b.kn_last, name, colour, dash))
         charts.append(ch)
     if len(blocks) > 1:
-        ch = _scatter("Drawbar pull against slip, all models", "drawbar pull F_h [kN]", slips,
+        ch = scatter("Drawbar pull against slip, all models", "drawbar pull F_h [kN]", slips,
                       [b.values["drawbar_pull_N"] for b in blocks.values()])
         for n, (model, b) in enumerate(blocks.items()):
-            ch.series.append(_series(ws_res, b.kn_cols["drawbar_pull_N"], b.kn_cols["slip"],
+            ch.series.append(series(ws_res, b.kn_cols["drawbar_pull_N"], b.kn_cols["slip"],
                                      b.kn_first, b.kn_last, model, model_hex(model, n),
                                      MODEL_DASHES.get(model, "solid")))
         charts.append(ch)
-    ch = _scatter("Tractive efficiency against slip, all models", "tractive efficiency η [%]",
+    ch = scatter("Tractive efficiency against slip, all models", "tractive efficiency η [%]",
                   slips, [b.values["tractive_efficiency"] for b in blocks.values()],
                   y_percent=True)
     for n, (model, b) in enumerate(blocks.items()):
         eta = b.col + [k for k, _, _ in _RESULT_HEADERS].index("tractive_efficiency")
-        ch.series.append(_series(ws_res, eta, b.col, b.first, b.last, model,
+        ch.series.append(series(ws_res, eta, b.col, b.first, b.last, model,
                                  model_hex(model, n), MODEL_DASHES.get(model, "solid")))
     charts.append(ch)
-    area, breaks = _chart_grid(ws_chart, charts)
-    _page_setup(ws_chart, area, row_breaks=breaks)
+    area, breaks = chart_grid(ws_chart, charts)
+    page_setup(ws_chart, area, row_breaks=breaks)
     return charts
 
 
@@ -1613,7 +1602,7 @@ def _write_data(w: _Writer, ws, df):
     cols = [c for c in df.columns if not df[c].isna().all()]
     for j, c in enumerate(cols, start=1):
         w.header(ws, 1, j, c)
-        ws.column_dimensions[_col(j)].width = max(12, min(len(c) + 2, 28))
+        ws.column_dimensions[column_letter(j)].width = max(12, min(len(c) + 2, 28))
     formats = [_data_format(c) for c in cols]
     for n, rec in enumerate(df[cols].itertuples(index=False), start=2):
         for j, val in enumerate(rec, start=1):
@@ -1625,7 +1614,7 @@ def _write_data(w: _Writer, ws, df):
             if isinstance(val, float):
                 c.number_format = formats[j - 1]
     ws.freeze_panes = "B2"
-    _page_setup(ws, f"A1:{_col(len(cols))}{len(df) + 1}", title_rows="1:1",
+    page_setup(ws, f"A1:{column_letter(len(cols))}{len(df) + 1}", title_rows="1:1",
                 title_cols="A:B", fit_width=_DATA_PAGES_WIDE)
 
 
@@ -1714,7 +1703,7 @@ def _write_about(w: _Writer, ws, case, models, slips, node_slip, sinkage_note, s
     ws.column_dimensions["B"].width = 100
     ws.column_dimensions["C"].width = 70
     _fit_row_heights(ws, range(3, r), "BC")
-    _page_setup(ws, f"A1:C{r - 1}")
+    page_setup(ws, f"A1:C{r - 1}")
 
 
 # ---------------------------------------------------------------------------
