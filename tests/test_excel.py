@@ -22,6 +22,7 @@ import trackcalc
 from trackcalc import excel
 from trackcalc.core.errors import CaseFileError, InputError
 from trackcalc.reports import workbook
+from trackcalc.reports.workbook.cells import wrapped_lines
 
 sys.path.insert(0, __file__.rsplit("/", 1)[0])
 import excel_helpers as xh  # noqa: E402
@@ -348,7 +349,7 @@ def test_inputs_sheet_is_readable(saved, default_book):
     for key, r in rows.items():
         desc = ws.cell(row=r, column=3)
         assert desc.alignment.wrap_text, key
-        lines = workbook._wrapped_lines(desc.value, ws.column_dimensions["C"].width)
+        lines = wrapped_lines(desc.value, ws.column_dimensions["C"].width)
         if lines > 1:  # a wrapped description gets the height it needs, not the row below
             assert ws.row_dimensions[r].height >= 15 * lines, key
         value = ws.cell(row=r, column=4)

@@ -46,7 +46,7 @@ from ..core.version import __version__
 from ..fitting.bevameter import _display
 from ..iotools.atomic import write_atomic
 from .sheetlayout import chart_grid, column_letter, page_setup, scatter, series
-from .workbook import _LINE_HEIGHT, _value_format, _wrapped_lines
+from .workbook.cells import LINE_HEIGHT, value_format, wrapped_lines
 
 __all__ = ["write_comparison_workbook", "write_traction_workbook", "write_comparison_csv",
            "CHART_POINTS", "PRINT_RECORDS"]
@@ -128,12 +128,12 @@ class _Cells:
             self._styles[name] = c._style
 
     def number(self, value):
-        """A number shown to six significant digits (:func:`workbook._value_format`)."""
+        """A number shown to six significant digits (:func:`.workbook.cells.value_format`)."""
         if isinstance(value, (np.floating, np.integer)):
             value = value.item()
         if not isinstance(value, (int, float)) or not math.isfinite(value):
             return self(value)
-        fmt = _value_format(value)
+        fmt = value_format(value)
         if fmt not in self._styles:
             c = self._cell(self.ws, value=0)
             c.number_format = fmt
@@ -172,7 +172,7 @@ def _finish(ws, area, **kw):
 def _append(ws, row, values, lines=1):
     """Append row ``row`` (its height set first: a write-only row is written at once)."""
     if lines > 1:
-        ws.row_dimensions[row].height = _LINE_HEIGHT * lines + 2
+        ws.row_dimensions[row].height = LINE_HEIGHT * lines + 2
     ws.append(values)
 
 
@@ -200,7 +200,7 @@ def _records_sheet(ws, points, variants):
     for v in variants:
         heads += [f"{v.label} [kN]", f"residual {v.label} [kN]"]
     _append(ws, 3, [cells(h, "header") for h in heads],
-            max(_wrapped_lines(h, wd, bold=True) for h, wd in zip(heads, widths, strict=True)))
+            max(wrapped_lines(h, wd, bold=True) for h, wd in zip(heads, widths, strict=True)))
     test = points["test"].astype(str).tolist()
     line = points["line"].astype(int).tolist()
     slip = points["slip"].astype(float).tolist()
@@ -274,7 +274,7 @@ def _chart_data_sheet(ws, points, variants):
     heads = ["quantity", "weight W [kN]", "line of the file", "slip i [-]", "measured [kN]"]
     heads += [f"residual {v.label} [kN]" for v in variants]
     _append(ws, 3, [cells(h, "header") for h in heads],
-            max(_wrapped_lines(h, wd, bold=True) for h, wd in zip(heads, widths, strict=True)))
+            max(wrapped_lines(h, wd, bold=True) for h, wd in zip(heads, widths, strict=True)))
     blocks, r = {}, 4
     for q in dict.fromkeys(points["quantity"]):
         idx, k, n = _chart_points(points, q)
@@ -411,13 +411,13 @@ class _Summary:
 
     def item(self, label, text, warn=False):
         text = str(text)
-        n = max(_wrapped_lines(text, self._text_width), _wrapped_lines(label, 30, bold=True))
+        n = max(wrapped_lines(text, self._text_width), wrapped_lines(label, 30, bold=True))
         self.append([self.cells(label, "boldtop"), self.cells(text, "warn" if warn else "wrap")],
                     n)
         self.ws.merged_cells.add(self._range(f"B{self.row}:{column_letter(_SUMMARY_COLS)}{self.row}"))
 
     def header(self, heads):
-        n = max(_wrapped_lines(h, wd, bold=True) for h, wd in zip(heads, _SUMMARY_WIDTHS,
+        n = max(wrapped_lines(h, wd, bold=True) for h, wd in zip(heads, _SUMMARY_WIDTHS,
                                                                    strict=False))
         self.append([self.cells(h, "header") for h in heads], n)
 

@@ -1,0 +1,259 @@
+"""The Inputs and Uncertainty sheets of the calculation workbook.
+
+:func:`write_inputs` writes every case parameter and the run options, each
+value a named input cell with its valid range as data validation, the values
+the results were computed with beside them (the status cell compares the
+two), and the values the case's choices select (the shear law in use, Wong's
+internal resistance) as named formulas.  :func:`write_uncertainty` writes the
+standard deviations and correlations of the uncertain inputs.  The layout is
+the file format of :mod:`trackcalc.iotools.workbook_format`, which the reader
+reads back.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ...core.parameters import PARAMETERS
+from ...iotools.workbook_format import (
+    CORRELATION_HEADERS,
+    FORMAT_MARKER,
+    INPUT_HEADERS,
+    INPUT_NAMES,
+    KEY_HEADER,
+    RUN_ROWS,
+    SD_HEADERS,
+    VALUE_HEADER,
+)
+from ...models.case import Case
+from ...models.results import internal_terms
+from ..sheetlayout import column_letter, page_setup
+from .cells import (
+    STATUS_OK,
+    STATUS_STALE,
+    Check,
+    Writer,
+    fit_row_heights,
+    number_format,
+    status_check,
+    status_style,
+    validation,
+    value_format,
+)
+
+__all__ = ["EXPLORER_MARK", "write_inputs", "write_uncertainty", "INTERNAL_FORMULA"]
+
+
+#: Columns of the Inputs table: the key, its value, and the value the results were computed with.
+_KEY_COL = INPUT_HEADERS.index(KEY_HEADER) + 1
+_VALUE_COL = INPUT_HEADERS.index(VALUE_HEADER) + 1
+_USED_COL = len(INPUT_HEADERS)
+
+
+#: A case changed in an explorer (trackcalc.ui) says so in its origin, after this mark:
+#: ``"<built-in default> | changed in the explorer: soil.c_a from 2.69 to 3.50 kPa; ..."``.
+EXPLORER_MARK = " | changed in the explorer: "
+
+
+def _param_value(case: Case, p):
+    v = getattr(getattr(case, p.table), p.key)
+    if p.kind == "tilt" and v is None:
+        return "auto"
+    return v
+
+
+def _source_text(case: Case, p, value) -> str:
+    origin, _, changed = case.origin.partition(EXPLORER_MARK)
+    if origin.startswith("<"):
+        where = "built-in default case" if "default" in origin else "case built in Python"
+    elif origin.lower().endswith(".xlsx"):
+        where = f"workbook {Path(origin).name}"
+    else:
+        where = f"case file {Path(origin).name}"
+    parts = [where]
+    for item in changed.split("; ") if changed else ():
+        key, _, what = item.partition(" ")
+        if key == f"{p.table}.{p.key}":
+            parts.append(f"changed in the explorer {what}")
+    if p.default not in (None, "optional") and value == (
+            "auto" if p.kind == "tilt" and p.default == "auto" else p.default):
+        parts.append("trackcalc default")
+    if p.table == "soil" and p.key not in ("name", "source"):
+        parts.append("see soil.source")
+    return "; ".join(parts)
+
+
+def write_inputs(w: Writer, ws, case: Case, node_slip):
+    """The Inputs sheet: the parameters, the run options, the status and the acting values."""
+    from openpyxl.styles import Alignment, Font
+    from openpyxl.worksheet.datavalidation import DataValidation
+
+    w.title(ws, "trackcalc — inputs",
+            "Edit the values in column D (input cells, named in_<key>), then run  trackcalc run "
+            "<this file>  to recompute everything. Numbers are SI (angles in degrees).")
+    ws["A3"] = "workbook format"
+    ws["B3"] = FORMAT_MARKER
+    w.name("tc_format", ws, 3, 2)
+    ws["A4"] = "status"
+    ws["A4"].font = Font(bold=True)
+    status = ws.cell(row=4, column=2)
+    hrow = 6
+    for j, h in enumerate(INPUT_HEADERS, start=1):
+        w.header(ws, hrow, j, h)
+    rows = []
+    for p in PARAMETERS:
+        v = _param_value(case, p)
+        rows.append((f"{p.table}.{p.key}", p.symbol, p.description, v, p.si_unit,
+                     p.range_text() + (f" {p.si_unit}" if p.si_unit not in ("", "-") else ""),
+                     _source_text(case, p, v), p))
+    run = case.run
+    run_values = {"run.models": ", ".join(run.models), "run.slip_start": run.slip_start,
+                  "run.slip_stop": run.slip_stop, "run.slip_num": run.slip_num,
+                  "run.node_slip": node_slip}
+    for key, sym, desc, unit, rng in RUN_ROWS:
+        rows.append((key, sym, desc, run_values[key], unit, rng, "run options of this export",
+                     None))
+    r = hrow + 1
+    first = r
+    for key, sym, desc, v, unit, rng, src, p in rows:
+        ws.cell(row=r, column=_KEY_COL, value=key).font = Font(name="Consolas")
+        ws.cell(row=r, column=2, value=sym)
+        ws.cell(row=r, column=3, value=desc).alignment = Alignment(wrap_text=True,
+                                                                    vertical="top")
+        c = ws.cell(row=r, column=_VALUE_COL, value=v)
+        c.style = "Input"
+        c.number_format = value_format(v)
+        ws.cell(row=r, column=5, value=unit)
+        ws.cell(row=r, column=6, value=rng)
+        ws.cell(row=r, column=7, value=src)
+        used = ws.cell(row=r, column=_USED_COL, value=v)
+        used.style = "trackcalc solver value"
+        used.number_format = value_format(v)
+        w.name(INPUT_NAMES[key], ws, r, _VALUE_COL)
+        ref = f"{column_letter(_VALUE_COL)}{r}"
+        if p is not None:
+            spec = validation(p, ref)
+            text = f"{p.description}; {p.range_text()} {p.si_unit}".strip()
+        else:
+            spec = {
+                "run.slip_start": dict(type="decimal", operator="between", formula1="0",
+                                       formula2="1"),
+                "run.slip_stop": dict(type="decimal", operator="between", formula1="0",
+                                      formula2="1"),
+                "run.slip_num": dict(type="whole", operator="greaterThanOrEqual",
+                                     formula1="1"),
+                "run.node_slip": dict(type="decimal", operator="between", formula1="0",
+                                      formula2="1", allow_blank=True),
+            }.get(key)
+            text = f"{desc}; {rng}"
+        if spec is not None:
+            dv = DataValidation(showErrorMessage=True, showInputMessage=True,
+                                errorTitle=key[:32], error=f"{key}: {text}"[:255],
+                                promptTitle=key[:32], prompt=text[:255], **spec)
+            ws.add_data_validation(dv)
+            dv.add(ref)
+        r += 1
+    last = r - 1
+    vcol, ucol = column_letter(_VALUE_COL), column_letter(_USED_COL)
+    w.formula(ws, 4, 2,
+              f'=IF(SUMPRODUCT((({vcol}{first}:{vcol}{last})<>({ucol}{first}:{ucol}{last}))*1)'
+              f'=0,"{STATUS_OK}","{STATUS_STALE}")', status_check())
+    status_style(ws, status)
+    w.name("tc_status", ws, 4, 2)
+    _write_acting_inputs(w, ws, case, hrow)
+    key_width = 1.2 * max(len(row[0]) for row in rows) + 2  # Consolas is wider than a digit
+    for col, width in zip("ABCDEFGH", (key_width, 8, 50, 26, 11, 20, 36, 26), strict=True):
+        ws.column_dimensions[col].width = width
+    fit_row_heights(ws, range(first, last + 1), "CDFGH")
+    ws.freeze_panes = ws.cell(row=hrow + 1, column=1)
+    page_setup(ws, f"A1:H{last}", title_rows=f"{hrow}:{hrow}")
+
+
+def write_uncertainty(w: Writer, ws, case: Case):
+    """The Uncertainty sheet: each uncertain key's sd, then the correlations that are not 0.
+
+    The means are the values on the Inputs sheet.
+    :func:`trackcalc.iotools.workbook_reader.read_workbook` reads both tables back, so
+    that ``trackcalc run book.xlsx --samples N`` samples the same distribution as the case
+    file did.
+    """
+    unc = case.uncertainty
+    w.title(ws, "trackcalc — uncertain inputs",
+            "Standard deviations of some inputs (their means are the values on the Inputs "
+            "sheet) and their correlations; trackcalc run <this file> --samples N samples them "
+            "(a correlated normal, truncated to each key's valid range).")
+    row = 3
+    for j, h in enumerate(SD_HEADERS, start=1):
+        w.header(ws, row, j, h)
+    units = {f"{p.table}.{p.key}": p.si_unit for p in PARAMETERS}
+    for name, sd in zip(unc.names, unc.sd, strict=True):
+        row += 1
+        ws.cell(row=row, column=1, value=name)
+        c = ws.cell(row=row, column=2, value=float(sd))
+        c.style = "Input"
+        c.number_format = value_format(float(sd))
+        ws.cell(row=row, column=3, value=units.get(name, ""))
+    row += 2
+    for j, h in enumerate(CORRELATION_HEADERS, start=1):
+        w.header(ws, row, j, h)
+    for pair, rho in unc.pairs().items():
+        row += 1
+        ws.cell(row=row, column=1, value=pair)
+        c = ws.cell(row=row, column=2, value=float(rho))
+        c.style = "Input"
+        c.number_format = "0.000000"
+    for col, width in zip("ABC", (34, 16, 14), strict=True):
+        ws.column_dimensions[col].width = width
+    page_setup(ws, f"A1:C{row}", landscape=False)
+
+
+#: Formula of Wong's internal resistance per track (docs/model.md, D32): the
+#: vehicle's mass in tonnes times (222 + 3 V[km/h]) N, over the tracks; 0 with the
+#: chapter's fraction, which the sheets apply to F_t themselves.
+_WONG_FORMULA = ('IF(in_internal_resistance_rule="wong",(((in_weight/9.80665)/1000)*'
+                 '(222+(3*(in_speed*3.6))))/in_tracks,0)')
+
+
+#: The internal resistance per track R_i of a tractive effort cell ``{F}``.
+INTERNAL_FORMULA = ('IF(in_internal_resistance_rule="wong",internal_resistance_wong,'
+                     'in_internal_loss*{F})')
+
+
+def _write_acting_inputs(w: Writer, ws, case: Case, hrow: int):
+    """The values the case's choices select, as named formula cells beside the inputs.
+
+    ``shear_cohesion`` and ``shear_angle`` are the Coulomb line that acts on
+    the track (``[track] shear``: c_a, delta or c, phi; models.case.track_shear),
+    ``internal_resistance_wong`` Wong's internal resistance per track (0 unless
+    ``[track] internal_resistance_rule = "wong"``).  Every sheet's formulas use
+    them, so that editing c (or the choice) recalculates the results that
+    depend on it.  The headers avoid "key" and "value", which name the
+    reader's columns.
+    """
+    from openpyxl.styles import Alignment
+
+    law = case.shear_law
+    _, wong = internal_terms(case)
+    col = _USED_COL + 2
+    for j, h in enumerate(("derived from the inputs", "in use", "unit", "how"), start=col):
+        w.header(ws, hrow, j, h)
+    rows = [
+        ("shear_cohesion", "cohesion of the shear law in use", 'IF(in_shear="soil",in_c,in_c_a)',
+         Check(law.cohesion), "Pa", '[track] shear: "rubber" c_a (eq. 4.1), "soil" c (eq. 2.11)'),
+        ("shear_angle", "friction angle of the shear law in use",
+         'IF(in_shear="soil",in_phi,in_delta)', Check(law.angle), "deg",
+         '[track] shear: "rubber" delta (eq. 4.1), "soil" phi (eq. 2.11)'),
+        ("internal_resistance_wong", "Wong's internal resistance per track", _WONG_FORMULA,
+         Check(wong, atol=1e-12), "N",
+         '[track] internal_resistance_rule = "wong": W[t] (222 + 3 V[km/h]) / n_t; else 0'),
+    ]
+    for k, (name, label, text, chk, unit, how) in enumerate(rows, start=hrow + 1):
+        ws.cell(row=k, column=col, value=label).alignment = Alignment(wrap_text=True,
+                                                                       vertical="top")
+        w.formula(ws, k, col + 1, text, chk, fmt=number_format(unit))
+        w.name(name, ws, k, col + 1)
+        ws.cell(row=k, column=col + 2, value=unit)
+        ws.cell(row=k, column=col + 3, value=how).alignment = Alignment(wrap_text=True,
+                                                                         vertical="top")
+    for j, width in zip(range(col, col + 4), (30, 14, 7, 44), strict=True):
+        ws.column_dimensions[column_letter(j)].width = width

@@ -1,0 +1,580 @@
+"""The Trapezoidal, Rigid and Flexible sheets: one model node by node at one slip.
+
+:func:`write_node_sheet` writes, as the thesis spreadsheet worked, the
+solver's values that a sheet cannot reproduce (the weight-transfer fixed
+point, the sinkages, the flexible track's geometry) as labelled grey values,
+the inputs derived from them as formulas, the totals by the trapezoid rule
+over a table of one row per node (pressure, shear displacement, shear stress,
+force components, all formulas) beside trackcalc's values and the stated
+tolerance, and the vehicle's figures.  The nodes come from :mod:`.nodes`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ...equations.drive import friction_drive_limit
+from ...equations.geometry import tilt_angle
+from ...equations.performance import tractive_efficiency
+from ...equations.pressure import uniform_pressure
+from ...equations.resistance import compaction_resistance
+from ...equations.soil import bekker_modulus, bekker_sinkage
+from ...models.case import Case
+from ...models.results import track_internal_resistance
+from ..sheetlayout import column_letter, page_setup
+from .cells import (
+    LINE_HEIGHT,
+    Check,
+    Writer,
+    bold,
+    fit_row_heights,
+    number_format,
+    status_check,
+    status_style,
+    wrapped_lines,
+)
+from .inputs import INTERNAL_FORMULA
+from .nodes import (
+    NODE_INTERVALS,
+    Nodes,
+    SheetSums,
+    fixed_point,
+    node_forces,
+    sheet_sums,
+    trapezoidal_nodes,
+    wheeled_nodes,
+)
+
+__all__ = ["PRINT_NODES", "SHEET_TITLES", "write_node_sheet"]
+
+
+#: Rows of a node table that a node sheet prints (its print area ends there).
+PRINT_NODES = 60
+
+
+SHEET_TITLES = {"uniform": "Uniform", "trapezoidal": "Trapezoidal", "rigid": "Rigid",
+                 "flexible": "Flexible"}
+
+
+_PREFIX = {"uniform": "uf", "trapezoidal": "tz", "rigid": "rg", "flexible": "fx"}
+
+
+def _write_kv_block(w: Writer, ws, row, title, items, with_tc=False):
+    """A labelled block of quantities; returns the next free row.
+
+    ``items``: dicts with label, symbol, unit, note and either ``value`` (a
+    solver value) or ``formula`` with ``check``; optional ``name``,
+    ``tc`` (trackcalc's value, shown beside the formula), ``estimate``.
+    """
+    ws.cell(row=row, column=1, value=title).font = bold()
+    row += 1
+    heads = ["quantity", "symbol", "value", "unit", "equation / note"]
+    if with_tc:
+        heads = ["quantity", "symbol", "this sheet", "unit", "equation / note",
+                 "trackcalc (quadrature)", "sheet - trackcalc", "trapezoid error estimate"]
+    for j, h in enumerate(heads, start=1):
+        w.header(ws, row, j, h)
+    row += 1
+    for it in items:
+        ws.cell(row=row, column=1, value=it["label"])
+        ws.cell(row=row, column=2, value=it.get("symbol", ""))
+        fmt = it.get("fmt") or number_format(it.get("unit", ""))
+        if "formula" in it:
+            w.formula(ws, row, 3, it["formula"], it["check"], fmt=fmt, bold=it.get("bold", False))
+        else:
+            w.value(ws, row, 3, it["value"], fmt=fmt, style="trackcalc solver value")
+        ws.cell(row=row, column=4, value=it.get("unit", ""))
+        ws.cell(row=row, column=5, value=it.get("note", ""))
+        if it.get("name"):
+            w.name(it["name"], ws, row, 3)
+        if with_tc and it.get("tc") is not None:
+            tc = it["tc"]
+            w.value(ws, row, 6, tc, fmt=fmt, style="trackcalc solver value")
+            chk = it["check"]
+            exact = chk.exact if chk.exact is not None else chk.expected
+            w.formula(ws, row, 7, f"=C{row}-F{row}",
+                      Check(0.0, rtol=0.0, atol=chk.atol + chk.rtol * abs(tc),
+                            exact=float(exact) - tc, scale=max(chk.scale, abs(tc))), fmt=fmt)
+            if it.get("estimate") is not None:
+                w.value(ws, row, 8, it["estimate"], fmt=fmt, style="trackcalc solver value")
+        row += 1
+    return row + 1
+
+
+_NODE_COLS = ("node", "segment", "x position [m]", "arc length from first contact l [m]",
+              "horizontal distance from first contact x [m]", "sinkage z [m]",
+              "slope theta [rad]", "pressure p [Pa]", "shear displacement j [m]",
+              "shear stress tau [Pa]", "trapezoid weight w [m]",
+              "thrust per unit length b tau cos(theta) [N/m]",
+              "vertical force per unit length b (p cos(theta) + tau sin(theta)) [N/m]",
+              "resistance per unit length b p sin(theta) [N/m]")
+
+
+def _write_node_table(w: Writer, ws, row, case, nodes: Nodes, comp, pre, slip_name, trapezoid):
+    """The node table; returns the (first, last) data rows."""
+    from openpyxl.styles import Alignment
+
+    for j, h in enumerate(_NODE_COLS, start=1):
+        w.header(ws, row, j, h)
+    if trapezoid:
+        ws.cell(row=row, column=15, value="fraction of the loaded length t [-]").style = \
+            "trackcalc header"
+    first = row + 1
+    n = nodes.l.size
+    last = first + n - 1
+    wgt = nodes.weights()
+    colscale = {k: max(float(np.max(np.abs(v))), 1e-300) for k, v in
+                {"p": nodes.p, "j": comp["j"], "tau": comp["tau"], "w": wgt, "fs": comp["fs"],
+                 "fv": comp["fv"], "fr": comp["fr"], "l": nodes.l, "x": nodes.xpos,
+                 "z": nodes.z}.items()}
+
+    def chk(key, val):
+        return Check(float(val), atol=1e-12 * colscale[key])
+
+    chunk = nodes.chunk
+    solver = "trackcalc solver value"
+    for k in range(n):
+        r = first + k
+        w.value(ws, r, 1, k + 1).alignment = Alignment(horizontal="center")
+        ws.cell(row=r, column=2, value=nodes.seg[k])
+        if trapezoid:
+            w.value(ws, r, 15, float(nodes.t[k]), fmt="0.0000", style=solver)
+            w.formula(ws, r, 4, f"={pre}_Lc*O{r}", chk("l", nodes.l[k]), fmt="0.000000")
+            w.formula(ws, r, 3, f"={pre}_start+D{r}", chk("x", nodes.xpos[k]), fmt="0.000000")
+            w.formula(ws, r, 5, f"=D{r}", chk("l", nodes.xc[k]), fmt="0.000000")
+            w.formula(ws, r, 8, f"={pre}_p1+(({pre}_p2-{pre}_p1)*O{r})", chk("p", nodes.p[k]),
+                      fmt="#,##0.000")
+            w.formula(ws, r, 6, f"=(H{r}/{pre}_k)^(1/in_n)", chk("z", nodes.z[k]),
+                      fmt="0.000000")
+            w.value(ws, r, 7, 0.0, fmt="0.000000", style=solver)
+        else:
+            w.value(ws, r, 3, float(nodes.xpos[k]), fmt="0.000000", style=solver)
+            w.value(ws, r, 4, float(nodes.l[k]), fmt="0.000000", style=solver)
+            w.value(ws, r, 5, float(nodes.xc[k]), fmt="0.000000", style=solver)
+            w.value(ws, r, 6, float(nodes.z[k]), fmt="0.000000", style=solver)
+            w.value(ws, r, 7, float(nodes.theta[k]), fmt="0.000000", style=solver)
+            w.formula(ws, r, 8, f"=IF(F{r}>0,{pre}_k*(F{r}^in_n),0)", chk("p", nodes.p[k]),
+                      fmt="#,##0.000")
+        w.formula(ws, r, 9, f"=MAX(0,(D{r}-E{r})+({slip_name}*E{r}))", chk("j", comp["j"][k]),
+                  fmt="0.000000")
+        w.formula(ws, r, 10, f"=(shear_cohesion+(H{r}*{pre}_tand))*(1-EXP(-(I{r}/in_K)))",
+                  chk("tau", comp["tau"][k]), fmt="#,##0.000")
+        head = k == 0 or chunk[k - 1] != chunk[k]
+        tail = k == n - 1 or chunk[k + 1] != chunk[k]
+        if head:
+            wf = f"=(D{r + 1}-D{r})/2"
+        elif tail:
+            wf = f"=(D{r}-D{r - 1})/2"
+        else:
+            wf = f"=(D{r + 1}-D{r - 1})/2"
+        w.formula(ws, r, 11, wf, chk("w", wgt[k]), fmt="0.0000000")
+        w.formula(ws, r, 12, f"=in_width*J{r}*COS(G{r})", chk("fs", comp["fs"][k]),
+                  fmt="#,##0.000")
+        w.formula(ws, r, 13, f"=in_width*((H{r}*COS(G{r}))+(J{r}*SIN(G{r})))",
+                  chk("fv", comp["fv"][k]), fmt="#,##0.000")
+        w.formula(ws, r, 14, f"=in_width*H{r}*SIN(G{r})", chk("fr", comp["fr"][k]),
+                  fmt="#,##0.000")
+    widths = (7, 22, 12, 14, 14, 12, 12, 14, 14, 14, 13, 16, 18, 16, 14)
+    for j, wd in enumerate(widths, start=1):
+        ws.column_dimensions[column_letter(j)].width = wd
+    return first, last
+
+
+def _node_table_header_height(ws, row):
+    """The node table's header row high enough for its wrapped (bold) headers."""
+    n = max(wrapped_lines(c.value, ws.column_dimensions[c.column_letter].width, bold=True)
+            for c in ws[row] if isinstance(c.value, str))
+    ws.row_dimensions[row].height = LINE_HEIGHT * n + 2
+
+
+def _force_items(q: SheetSums, pre):
+    """Soil thrust and vertical force: trapezoid sums of the node table."""
+    Wt, tol, est = q.Wt, q.tol, q.est
+    return [
+        dict(label="soil thrust", symbol="F_s", unit="N", name=f"{pre}_Fs",
+             formula=f"=SUMPRODUCT({pre}_nodes_w,{pre}_nodes_fs)", tc=q.Fs_tc,
+             estimate=float(est[0]),
+             check=Check(q.Fs_tc, rtol=0, atol=tol, exact=q.Fs_sh, scale=Wt),
+             note="eq. 4.9 / 4.23: sum of w × b tau cos(theta)"),
+        dict(label="vertical force", symbol="V", unit="N", name=f"{pre}_V",
+             formula=f"=SUMPRODUCT({pre}_nodes_w,{pre}_nodes_fv)", tc=q.V_tc,
+             estimate=float(est[1]),
+             check=Check(q.V_tc, rtol=0, atol=tol, exact=q.V_sh, scale=Wt),
+             note="eq. 4.10 / 4.22: sum of w × b (p cos + tau sin); carries W_t"),
+    ]
+
+
+def _resistance_items(q: SheetSums, model, pre, Rc):
+    """The external resistance R_e and, on a tilted or curved contact, its parts.
+
+    ``Rc`` is ``(formula, value)`` of a closed-form compaction part, or None.
+    Returns the items and the sheet's R_e [N].
+    """
+    Wt, tol, est = q.Wt, q.tol, q.est
+    items = []
+    if model == "trapezoidal":
+        Re_sh, Re_formula = q.Re_tc, f"={pre}_Rc"
+        Re_chk = Check(q.Re_tc, atol=1e-12 * Wt)
+        Re_note = "eq. 4.30 at the peak sinkage (D5), closed form"
+    else:
+        items.append(dict(label="pressure resistance", symbol="R_p", unit="N",
+                          name=f"{pre}_Rp", formula=f"=SUMPRODUCT({pre}_nodes_w,{pre}_nodes_fr)",
+                          tc=q.Re_tc - (Rc[1] if Rc else 0.0), estimate=float(est[2]),
+                          check=Check(q.Re_tc - (Rc[1] if Rc else 0.0), rtol=0, atol=tol,
+                                      exact=q.Rp_sh, scale=Wt),
+                          note="eq. 4.12 / 4.31: sum of w × b p sin(theta)"))
+        items.append(dict(label="first moment of V about the first contact", symbol="M",
+                          unit="N m", name=f"{pre}_M",
+                          formula=f"=SUMPRODUCT({pre}_nodes_w,{pre}_nodes_fv,{pre}_nodes_x)",
+                          tc=(q.xbar_tc - q.x0) * q.V_tc, estimate=float(est[3]),
+                          check=Check((q.xbar_tc - q.x0) * q.V_tc, rtol=0, atol=q.tol_m,
+                                      exact=q.M_sh, scale=Wt * q.lever_len),
+                          note="sum of w × x × b (p cos + tau sin)"))
+        items.append(dict(label="centre of the vertical force", symbol="x_V", unit="m",
+                          name=f"{pre}_xV", formula=f"={pre}_x0+({pre}_M/{pre}_V)", tc=q.xbar_tc,
+                          check=Check(q.xbar_tc, rtol=0, atol=q.xbar_tol, exact=q.xbar_sh,
+                                      scale=q.lever_len),
+                          note="x_origin + M/V (the model's frame)"))
+        if Rc:
+            items.append(dict(label="compaction down to the front sinkage", symbol="R_c",
+                              unit="N", name=f"{pre}_Rc", formula=Rc[0],
+                              check=Check(Rc[1], atol=1e-12 * Wt),
+                              note="b k max(z_f, 0)^(n+1)/(n+1) (section 3.12 of model.md)"))
+            Re_sh = q.Rp_sh + Rc[1]
+            Re_formula = f"={pre}_Rp+{pre}_Rc"
+            Re_note = "R_p + R_c = b k z_rear^(n+1)/(n+1)"
+        else:
+            Re_sh = q.Rp_sh
+            Re_formula = f"={pre}_Rp"
+            Re_note = "eq. 4.31: the pressure resistance"
+        Re_chk = Check(q.Re_tc, rtol=0, atol=tol, exact=Re_sh, scale=Wt)
+    items.append(dict(label="external resistance per track", symbol="R_e", unit="N",
+                      name=f"{pre}_Re", formula=Re_formula, tc=q.Re_tc, check=Re_chk,
+                      note=Re_note))
+    return items, Re_sh
+
+
+def _performance_items(case, q: SheetSums, model, pre, row, Re_sh):
+    """Drive limit, losses, drawbar pull, the vehicle's figures and the two residuals."""
+    nt, W, Wt = case.vehicle.tracks, case.vehicle.weight, case.track_load
+    tr = case.track
+    tol, Ft_tc, Ri_tc, Fh_tc, Re_tc = q.tol, q.Ft_tc, q.Ri_tc, q.Fh_tc, q.Re_tc
+    Fmax = float(friction_drive_limit(tr.pretension, tr.drive_friction, tr.wrap_angle))
+    Ft_sh = min(q.Fs_sh, Fmax)
+    Ri_sh = float(track_internal_resistance(case, Ft_sh))
+    Fh_sh = Ft_sh - Re_sh - Ri_sh  # as the cell computes it, (F_t - R_e) - R_i
+    eta_sh = float(tractive_efficiency(Fh_sh, Ft_sh, float(row["slip"])))
+    eta_tol = 3.0 * tol / max(abs(Ft_tc), 1e-300) + 1e-12
+    return [
+        dict(label="tractive effort per track", symbol="F_t", unit="N", name=f"{pre}_Ft",
+             formula=f"=MIN({pre}_Fs,{pre}_Fmax)", tc=Ft_tc,
+             check=Check(Ft_tc, rtol=0, atol=tol, exact=Ft_sh, scale=Wt),
+             note="D8: MIN(F_s, F_max), eq. 4.32"),
+        dict(label="internal resistance per track", symbol="R_i", unit="N", name=f"{pre}_Ri",
+             formula="=" + INTERNAL_FORMULA.format(F=f"{pre}_Ft"), tc=Ri_tc,
+             check=Check(Ri_tc, rtol=0, atol=tol, exact=Ri_sh, scale=Wt),
+             note=("D32: Wong's R_in / n_t (internal_resistance_wong)"
+                   if tr.internal_resistance_rule == "wong" else "section 4.6: f_i F_t")),
+        dict(label="drawbar pull per track", symbol="F", unit="N", name=f"{pre}_Fh",
+             formula=f"={pre}_Ft-{pre}_Re-{pre}_Ri", tc=Fh_tc, bold=True,
+             check=Check(Fh_tc, rtol=0, atol=2 * tol, exact=Fh_sh, scale=Wt),
+             note="eqs. 4.29, 4.33: F_t - R_e - R_i"),
+        dict(label="tractive effort (vehicle)", symbol="F_t", unit="N",
+             formula=f"=in_tracks*{pre}_Ft", tc=nt * Ft_tc,
+             check=Check(nt * Ft_tc, rtol=0, atol=nt * tol, exact=nt * Ft_sh, scale=W),
+             note="× n_t (D1)"),
+        dict(label="motion resistance (vehicle)", symbol="R_r", unit="N",
+             formula=f"=in_tracks*({pre}_Re+{pre}_Ri)", tc=nt * (Re_tc + Ri_tc),
+             check=Check(nt * (Re_tc + Ri_tc), rtol=0, atol=2 * nt * tol,
+                         exact=nt * (Re_sh + Ri_sh), scale=W), note="eq. 4.29: R_e + R_i"),
+        dict(label="drawbar pull (vehicle)", symbol="F_h", unit="N", bold=True,
+             formula=f"=in_tracks*{pre}_Fh", tc=nt * Fh_tc,
+             check=Check(nt * Fh_tc, rtol=0, atol=2 * nt * tol, exact=nt * Fh_sh, scale=W),
+             note="eq. 4.33"),
+        dict(label="traction coefficient", symbol="C_ct", unit="-",
+             formula=f"=(in_tracks*{pre}_Ft)/in_weight", tc=float(row["traction_coefficient"]),
+             check=Check(float(row["traction_coefficient"]), rtol=0, atol=tol / Wt,
+                         exact=nt * Ft_sh / W, scale=1.0), note="eq. 4.34: F_t/W"),
+        dict(label="net traction ratio", symbol="F_h/W", unit="-",
+             formula=f"=(in_tracks*{pre}_Fh)/in_weight", tc=float(row["net_traction_ratio"]),
+             check=Check(float(row["net_traction_ratio"]), rtol=0, atol=2 * tol / Wt,
+                         exact=nt * Fh_sh / W, scale=1.0), note="F_h/W"),
+        dict(label="tractive efficiency", symbol="eta", unit="-", bold=True,
+             formula=f"=IF(AND({pre}_Fh>0,{pre}_Ft>0),({pre}_Fh/{pre}_Ft)*(1-{pre}_slip),0)",
+             tc=float(row["tractive_efficiency"]),
+             check=Check(float(row["tractive_efficiency"]), rtol=0, atol=eta_tol, exact=eta_sh,
+                         scale=1.0),
+             note="eq. 4.35 (D13): (F_h/F_t)(1 - i), 0 where F_h <= 0"),
+        dict(label="vertical residual V - W_t", symbol="", unit="N",
+             formula=f"={pre}_V-{pre}_Wt", tc=q.V_tc - Wt,
+             check=Check(q.V_tc - Wt, rtol=0, atol=tol, exact=q.V_sh - Wt, scale=Wt),
+             note=("0 in equilibrium (4.10/4.22); in the chapter sinkage mode the sinkages "
+                   "come from 4.19/4.20 and the residual is reported")
+             if model != "trapezoidal" else "0: the pressure carries the load"),
+        dict(label="weight-transfer residual F - F(solver)", symbol="", unit="N",
+             formula=f"={pre}_Fh-{pre}_Fsolve", tc=Fh_tc - q.F_fix,
+             check=Check(Fh_tc - q.F_fix, rtol=0, atol=2 * tol, exact=Fh_sh - q.F_fix,
+                         scale=Wt),
+             note="0 at the solver's fixed point (D6, D14), to the tolerance below"),
+    ]
+
+
+def _moment_items(case, q: SheetSums, model, pre, row):
+    """The load centre of the tilted vehicle and the moment residual (rigid, flexible)."""
+    lever = "in_contact_length" if model == "rigid" else "in_wheel_spacing"
+    beta = math.radians(float(row["tilt_deg"]))
+    load = (0.5 * q.lever_len - case.vehicle.cg_ahead) * math.cos(beta) + \
+        q.F_fix * case.vehicle.drawbar_height / q.Wt
+    load_centre = dict(label="load centre", symbol="x_W", unit="m", name=f"{pre}_xW",
+                       formula=(f"=(({lever}/2)-in_cg_ahead)*COS({pre}_beta)+"
+                                f"(({pre}_Fsolve*in_drawbar_height)/{pre}_Wt)"),
+                       check=Check(load, atol=1e-12 * q.lever_len),
+                       note="D24: (lever/2 - e) cos(beta) + F h/W_t")
+    residual = dict(label="moment residual x_V - x_W", symbol="", unit="m",
+                    formula=f"={pre}_xV-{pre}_xW", tc=q.xbar_tc - load,
+                    check=Check(q.xbar_tc - load, rtol=0, atol=q.xbar_tol,
+                                exact=q.xbar_sh - load, scale=q.lever_len),
+                    note="0 in the equilibrium sinkage mode with the tilt free")
+    return load_centre, residual
+
+
+def _totals_items(case, model, pre, nodes, comp, row, extra_resistance):
+    """The totals block of a node sheet: trapezoid sums, drive, losses, vehicle, checks."""
+    q = sheet_sums(case, model, nodes, comp, row, extra_resistance.get("x_origin", 0.0))
+    items = _force_items(q, pre)
+    resistance, Re_sh = _resistance_items(q, model, pre, extra_resistance.get("compaction"))
+    items += resistance
+    items += _performance_items(case, q, model, pre, row, Re_sh)
+    if model != "trapezoidal":
+        load_centre, residual = _moment_items(case, q, model, pre, row)
+        items.insert(-2, load_centre)  # before the vertical and weight-transfer residuals
+        items.append(residual)
+    items.append(dict(label="stated tolerance of the trapezoid rule (forces per track)",
+                      symbol="", unit="N", value=q.tol,
+                      note="2 × largest |T(h) - T(2h)| of F_s, V, R_p (halved node set) "
+                           "+ 1e-9 W_t; forces on this sheet agree with trackcalc to it"))
+    return items, q.tol
+
+
+_NODE_SHEET_TITLES = {
+    "trapezoidal": ("Trapezoidal pressure with weight transfer — node by node at slip "
+                    "i = {slip:g} (eqs. 4.2, 4.4–4.9, 4.30, 4.32–4.35; D5–D7)"),
+    "rigid": ("Rigid track with tilt — node by node at slip i = {slip:g} "
+              "(eqs. 2.1, 4.2, 4.10–4.12, 4.25, 4.29–4.35; section 4.4.2)"),
+    "flexible": ("Flexible track on its wheels — node by node at slip i = {slip:g} "
+                 "(eqs. 2.1, 4.2, 4.13–4.28, 4.31–4.35; section 4.4.3)"),
+}
+
+
+def _node_sheet_title(w: Writer, ws, model, slip):
+    """Title, subtitle and the status cell of a node sheet."""
+    N = NODE_INTERVALS[model]
+    w.title(ws, _NODE_SHEET_TITLES[model].format(slip=slip),
+            f"Grey cells are trackcalc's solver values at this slip; every other number is a "
+            f"formula. Totals are trapezoid-rule sums over the nodes ({N} equal intervals per "
+            f"contact interval); trackcalc integrates by Gauss quadrature.")
+    ws["A3"] = "status"
+    status_style(ws, w.formula(ws, 3, 2, "=tc_status", status_check()))
+
+
+def _common_items(case, pre, slip, F_fix):
+    """Solver values and derived inputs that every node sheet shows."""
+    s, tr = case.soil, case.track
+    Wt = case.track_load
+    soil_shear = case.shear_law.law == "soil"
+    k = float(bekker_modulus(s.k_c, s.k_phi, tr.width))
+    Fmax = float(friction_drive_limit(tr.pretension, tr.drive_friction, tr.wrap_angle))
+    solver = [
+        dict(label="slip", symbol="i", unit="-", value=float(slip), name=f"{pre}_slip",
+             note="the node slip of this export (Inputs run.node_slip)"),
+        dict(label="drawbar pull per track at the weight-transfer fixed point", symbol="F",
+             unit="N", value=F_fix, name=f"{pre}_Fsolve",
+             note="solved by trackcalc (D14 / the batched Newton of section 3.14)"),
+    ]
+    derived = [
+        dict(label="load on one track", symbol="W_t", unit="N", name=f"{pre}_Wt",
+             formula="=in_weight/in_tracks", check=Check(Wt, atol=1e-12 * Wt),
+             note="D1: W/n_t"),
+        dict(label="Bekker modulus", symbol="k", unit="N/m^(n+2)", name=f"{pre}_k",
+             formula="=(in_k_c/in_width)+in_k_phi", check=Check(k), fmt="#,##0.000",
+             note="eq. 2.1: k_c/b + k_phi"),
+        dict(label="tan(phi)" if soil_shear else "tan(delta)",
+             symbol="tan φ" if soil_shear else "tan δ", unit="-", name=f"{pre}_tand",
+             formula="=TAN(RADIANS(shear_angle))",
+             check=Check(math.tan(math.radians(case.shear_law.angle))),
+             note="eq. 2.11 ([track] shear = soil)" if soil_shear else "eq. 4.1"),
+        dict(label="friction-drive limit per track", symbol="F_max", unit="N",
+             name=f"{pre}_Fmax",
+             formula="=in_pretension*(EXP(in_drive_friction*RADIANS(in_wrap_angle))-1)",
+             check=Check(Fmax), note="eq. 4.32 corrected (D3)"),
+    ]
+    return solver, derived
+
+
+def _trapezoidal_items(case, pre, row, geo):
+    """The trapezoidal sheet's pressure line, peak sinkage and compaction, as formulas."""
+    s, tr = case.soil, case.track
+    Wt = case.track_load
+    L, b = tr.contact_length, tr.width
+    pbar = float(uniform_pressure(Wt, b, L))
+    xcp, Lc, start, p1, p2 = geo["xcp"], geo["Lc"], geo["start"], geo["p1"], geo["p2"]
+    u = xcp / L
+    pmax = max(p1, p2)
+    zmax = float(bekker_sinkage(pmax, s.k_c, s.k_phi, s.n, b))
+    Re = float(compaction_resistance(zmax, s.k_c, s.k_phi, s.n, b))
+    derived = [
+        dict(label="mean pressure", symbol="p̄", unit="Pa", name=f"{pre}_pbar",
+             formula=f"={pre}_Wt/(in_width*in_contact_length)", check=Check(pbar),
+             note="eq. 4.4: (p_1 + p_2)/2 = W_t/(bL)"),
+        dict(label="centre of pressure from the front", symbol="x_cp", unit="m",
+             name=f"{pre}_xcp",
+             formula=(f"=(in_contact_length/2)-in_cg_ahead+"
+                      f"(({pre}_Fsolve*in_drawbar_height)/{pre}_Wt)"),
+             check=Check(xcp, atol=1e-12 * L), note="D6: L/2 - e + F h/W_t"),
+        dict(label="relative centre of pressure", symbol="u", unit="-", name=f"{pre}_u",
+             formula=f"={pre}_xcp/in_contact_length", check=Check(u), note="x_cp/L"),
+        dict(label="loaded length", symbol="L_c", unit="m", name=f"{pre}_Lc",
+             formula=(f"=IF({pre}_u>2/3,3*(1-{pre}_u),IF({pre}_u<1/3,3*{pre}_u,1))"
+                      "*in_contact_length"),
+             check=Check(Lc), note="D7: 3(L - x_cp) or 3 x_cp beyond the third points"),
+        dict(label="start of the loaded part", symbol="x_0", unit="m", name=f"{pre}_start",
+             formula=f"=IF({pre}_u>2/3,in_contact_length-{pre}_Lc,0)",
+             check=Check(start, atol=1e-12 * L), note="D7"),
+        dict(label="pressure at the start of the loaded part", symbol="p_1", unit="Pa",
+             name=f"{pre}_p1",
+             formula=(f"=IF({pre}_u>2/3,0,IF({pre}_u<1/3,(2*{pre}_pbar*in_contact_length)"
+                      f"/{pre}_Lc,2*{pre}_pbar*(2-(3*{pre}_u))))"),
+             check=Check(p1, atol=1e-12 * pbar), note="eqs. 4.4–4.6 and D7"),
+        dict(label="pressure at the end of the loaded part", symbol="p_2", unit="Pa",
+             name=f"{pre}_p2",
+             formula=(f"=IF({pre}_u>2/3,(2*{pre}_pbar*in_contact_length)/{pre}_Lc,"
+                      f"IF({pre}_u<1/3,0,2*{pre}_pbar*((3*{pre}_u)-1)))"),
+             check=Check(p2, atol=1e-12 * pbar), note="eqs. 4.4–4.6 and D7"),
+        dict(label="peak sinkage", symbol="z_max", unit="m", name=f"{pre}_zmax",
+             formula=f"=(MAX({pre}_p1,{pre}_p2)/{pre}_k)^(1/in_n)", check=Check(zmax),
+             note="eq. 2.1 at the peak pressure (D5)"),
+        dict(label="compaction resistance at the peak sinkage", symbol="R_c", unit="N",
+             name=f"{pre}_Rc",
+             formula=f"=(in_width*{pre}_k*({pre}_zmax^(in_n+1)))/(in_n+1)",
+             check=Check(Re, atol=1e-12 * Wt), note="eq. 4.30 generalised (D5)"),
+    ]
+    return [], derived, {}
+
+
+def _rigid_items(case, pre, row, geo):
+    """The rigid sheet's sinkages and first contact, its tilt and the compaction to z_f."""
+    s, tr = case.soil, case.track
+    zf, zr = float(row["front_sinkage_m"]), float(row["rear_sinkage_m"])
+    beta = math.radians(float(tilt_angle(zf, zr, tr.contact_length)))
+    solver = [
+        dict(label="front sinkage", symbol="z_f", unit="m", value=zf, name=f"{pre}_zf",
+             note="negative: the front end is lifted out of the soil"),
+        dict(label="rear sinkage", symbol="z_rear", unit="m", value=zr, name=f"{pre}_zr"),
+        dict(label="first contact, horizontal from the front end", symbol="x_origin",
+             unit="m", value=geo["x_origin"], name=f"{pre}_x0"),
+        dict(label="contact length (arc)", symbol="L_c", unit="m",
+             value=float(row["contact_length_m"])),
+    ]
+    derived = [dict(label="tilt", symbol="β", unit="rad", name=f"{pre}_beta",
+                    formula=f"=ASIN(({pre}_zr-{pre}_zf)/in_contact_length)",
+                    check=Check(beta, atol=1e-15),
+                    note="sin(beta) = (z_rear - z_f)/L")]
+    z0 = max(zf, 0.0)
+    Rc = float(compaction_resistance(z0, s.k_c, s.k_phi, s.n, tr.width))
+    extra = {"compaction": (f"=(in_width*{pre}_k*(MAX({pre}_zf,0)^(in_n+1)))/(in_n+1)", Rc),
+             "x_origin": geo["x_origin"]}
+    return solver, derived, extra
+
+
+def _flexible_items(case, pre, row, geo):
+    """The flexible sheet's wheel sinkages and the solver's geometry (angles, span)."""
+    tr = case.track
+    info = geo["prof"].info
+    zf, zr = float(row["front_sinkage_m"]), float(row["rear_sinkage_m"])
+    solver = [
+        dict(label="front wheel sinkage", symbol="z_f", unit="m", value=zf,
+             name=f"{pre}_zf"),
+        dict(label="rear wheel sinkage", symbol="z_r", unit="m", value=zr,
+             name=f"{pre}_zr"),
+        dict(label="tilt", symbol="β", unit="deg", value=float(info["tilt_deg"][0]),
+             name=f"{pre}_beta_deg", note="eq. 4.17"),
+        dict(label="front entry angle", symbol="α_1f", unit="deg",
+             value=float(info["entry_angle_front_deg"][0]), note="eq. 4.13"),
+        dict(label="front exit angle", symbol="α_2f", unit="deg",
+             value=float(info["exit_angle_front_deg"][0]),
+             note=f"exit rule {tr.exit_rule} (eq. 4.21, D26)"),
+        dict(label="rear entry angle", symbol="α_1r", unit="deg",
+             value=float(info["entry_angle_rear_deg"][0]), note="eq. 4.18"),
+        dict(label="rear exit angle", symbol="α_2r", unit="deg",
+             value=float(info["exit_angle_rear_deg"][0])),
+        dict(label="span radius", symbol="R", unit="m",
+             value=float(info["span_radius"][0]), note="eqs. 4.14–4.16 (D4)"),
+        dict(label="span lifted out of the soil", symbol="", unit="",
+             value="yes" if bool(info["span_lifted"][0]) else "no"),
+        dict(label="contact length (arc, in the soil)", symbol="", unit="m",
+             value=float(info["contact_length"][0])),
+        dict(label="first contact, horizontal from the front wheel centre",
+             symbol="x_origin", unit="m", value=geo["x_origin"], name=f"{pre}_x0"),
+    ]
+    derived = [dict(label="tilt", symbol="β", unit="rad", name=f"{pre}_beta",
+                    formula=f"=RADIANS({pre}_beta_deg)",
+                    check=Check(math.radians(float(info["tilt_deg"][0])), atol=1e-15),
+                    note="the solver's tilt in radians")]
+    return solver, derived, {"x_origin": geo["x_origin"]}
+
+
+#: The model-specific blocks of a node sheet: (solver values, derived formulas, extra
+#: inputs of the totals) from (case, prefix, sweep row, node geometry).
+_MODEL_ITEMS = {"trapezoidal": _trapezoidal_items, "rigid": _rigid_items,
+                "flexible": _flexible_items}
+
+
+def write_node_sheet(w: Writer, ws, case: Case, model: str, slip: float, sinkage):
+    """One node-by-node sheet: solver values, derived formulas, totals, node table."""
+    from openpyxl.styles import Font
+
+    pre = _PREFIX[model]
+    if model == "trapezoidal":
+        row, nodes, geo = trapezoidal_nodes(case, slip, sinkage)
+    else:
+        row, nodes, geo = wheeled_nodes(case, model, slip, sinkage)
+    comp = node_forces(case, nodes, slip)
+    _node_sheet_title(w, ws, model, slip)
+    solver, derived = _common_items(case, pre, slip, fixed_point(row, case.vehicle.tracks))
+    more_solver, more_derived, extra = _MODEL_ITEMS[model](case, pre, row, geo)
+    solver += more_solver
+    derived += more_derived
+    if model != "trapezoidal":
+        solver.insert(2, dict(label="sinkage mode", symbol="", unit="",
+                              value=case.track.sinkage,
+                              note="equilibrium: force and moment balance; chapter: eqs. "
+                                   "4.19/4.20 (D23)"))
+    r = _write_kv_block(w, ws, 5, "Solver values (trackcalc, at this slip)", solver)
+    r = _write_kv_block(w, ws, r, "Derived from the inputs (formulas)", derived)
+    items, tol = _totals_items(case, model, pre, nodes, comp, row, extra)
+    r = _write_kv_block(w, ws, r, "Totals per track by the trapezoid rule over the nodes, "
+                        "then the vehicle", items, with_tc=True)
+    ws.cell(row=r, column=1,
+            value="Nodes along the track, front to rear (one row per node)").font = bold()
+    first, last = _write_node_table(w, ws, r + 1, case, nodes, comp, pre, f"{pre}_slip",
+                                    model == "trapezoidal")
+    for key, col in (("w", "K"), ("fs", "L"), ("fv", "M"), ("fr", "N"), ("x", "E")):
+        w.range_name(f"{pre}_nodes_{key}", ws, col, first, last)
+    ws.column_dimensions["A"].width = 40
+    ws.column_dimensions["B"].width = 31  # the node table's segment labels
+    ws.column_dimensions["E"].width = 36
+    fit_row_heights(ws, range(5, r), "AEFGH")
+    _node_table_header_height(ws, r + 1)
+    # on paper: the blocks, then a page with the head of the node table (not its
+    # hundreds of rows; the totals above sum them all)
+    shown = min(last - first + 1, PRINT_NODES)
+    ws["A4"] = (f"Printed: the blocks above the node table and its first {shown} of "
+                f"{last - first + 1} nodes (the print area); the totals sum every node. To print "
+                "the whole table, clear or extend the print area.")
+    ws["A4"].font = Font(italic=True)
+    width = 15 if model == "trapezoidal" else 14
+    page_setup(ws, f"A1:{column_letter(width)}{first + shown - 1}", row_breaks=[r - 1])
+    w.tolerances[ws.title] = tol
+    return tol

@@ -1,0 +1,243 @@
+"""The nodes of the node-by-node sheets, and the sums over them, as the sheets compute them.
+
+:func:`trapezoidal_nodes` and :func:`wheeled_nodes` solve the model at the
+node slip and lay equally spaced nodes along its contact (:class:`Nodes`:
+arc length, horizontal distance, sinkage, slope, pressure); :func:`node_forces`
+gives each node's shear displacement, shear stress and force components per
+unit length (:func:`trackcalc.equations.contact.stress_components`);
+:func:`sheet_sums` their trapezoid sums on all nodes and on every second one
+(the error estimate), beside trackcalc's own values (:class:`SheetSums`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ...equations.contact import shear_displacement
+from ...equations.geometry import tilt_angle
+from ...equations.pressure import linear_contact, trapezoid_pressure
+from ...equations.profiles import flexible_profile, rigid_profile
+from ...equations.soil import bekker_pressure, bekker_sinkage, shear_stress_development
+from ...models.case import Case
+from ...models.sweep import sweep
+
+__all__ = ["NODE_INTERVALS", "Nodes", "node_forces", "fixed_point", "trapezoidal_nodes",
+           "wheeled_nodes", "SheetSums", "sheet_sums"]
+
+
+#: Equal intervals of the trapezoid rule per contact interval of a node sheet
+#: (the flexible track has up to four: front arc, two span pieces, rear arc).
+NODE_INTERVALS = {"trapezoidal": 400, "rigid": 400, "flexible": 200}
+
+
+def _uniform_rule(N):
+    """A reference rule on [0, 1] with equal steps: nodes k/N, trapezoid weights."""
+    t = np.linspace(0.0, 1.0, N + 1)
+    wt = np.full(N + 1, 1.0 / N)
+    wt[0] = wt[-1] = 0.5 / N
+    return t, wt, wt, wt
+
+
+def _trapezoid_weights(l_chunks):
+    """Trapezoid weights of each chunk of arc lengths, concatenated."""
+    out = []
+    for lc in l_chunks:
+        d = np.diff(lc)
+        wgt = np.zeros(lc.size)
+        wgt[:-1] += 0.5 * d
+        wgt[1:] += 0.5 * d
+        out.append(wgt)
+    return np.concatenate(out)
+
+
+@dataclass
+class Nodes:
+    """Node table of one sheet: chunks of nodes along the contact."""
+
+    seg: list  # segment label per node
+    chunk: np.ndarray  # chunk index per node
+    l: np.ndarray  # noqa: E741 - arc length from first contact [m]
+    xc: np.ndarray  # horizontal distance from first contact [m]
+    xpos: np.ndarray  # horizontal position in the model's frame [m]
+    z: np.ndarray
+    theta: np.ndarray
+    p: np.ndarray
+    t: np.ndarray | None = None  # fraction of the loaded length (flat contact)
+
+    def weights(self):
+        """Trapezoid weights of the nodes, chunk by chunk [m]."""
+        return _trapezoid_weights([self.l[self.chunk == c] for c in np.unique(self.chunk)])
+
+    def halved(self):
+        """Index of every second node of each chunk (chunks of even interval count)."""
+        idx = []
+        for c in np.unique(self.chunk):
+            k = np.flatnonzero(self.chunk == c)
+            idx.append(k[::2])
+        return np.concatenate(idx)
+
+
+def node_forces(case: Case, nodes: Nodes, slip):
+    """Per-node trackcalc values: j, tau and the force components per unit length."""
+
+    s, b = case.soil, case.track.width
+    j = shear_displacement(nodes.l, nodes.xc, slip)
+    tau = shear_stress_development(case.shear_law.strength(nodes.p), j, s.K)
+    c, sn = np.cos(nodes.theta), np.sin(nodes.theta)
+    return {"j": j, "tau": tau, "fs": b * tau * c, "fv": b * (nodes.p * c + tau * sn),
+            "fr": b * nodes.p * sn}
+
+
+def _integrals(nodes: Nodes, comp, idx=None):
+    """Trapezoid sums of thrust, vertical force, pressure resistance and moment."""
+    if idx is None:
+        wgt = nodes.weights()
+        sel = slice(None)
+    else:
+        sel = idx
+        chunk, ll = nodes.chunk[idx], nodes.l[idx]
+        wgt = _trapezoid_weights([ll[chunk == c] for c in np.unique(chunk)])
+    fs, fv, fr, xc = comp["fs"][sel], comp["fv"][sel], comp["fr"][sel], nodes.xc[sel]
+    return np.array([np.sum(wgt * fs), np.sum(wgt * fv), np.sum(wgt * fr),
+                     np.sum(wgt * fv * xc)])
+
+
+def _sweep_row(case, model, slip, sinkage):
+
+    return sweep(case, model, [slip], sinkage=sinkage).iloc[0]
+
+
+def fixed_point(row, nt):
+    """The solver's drawbar pull per track F (the weight-transfer unknown) [N]."""
+    res = row.get("weight_transfer_residual_N", 0.0)
+    res = 0.0 if not np.isfinite(res) else res
+    return float((row["drawbar_pull_N"] - res) / nt)
+
+
+def trapezoidal_nodes(case, slip, sinkage):
+    """The trapezoidal model's sweep row at ``slip``, its nodes, and its pressure line."""
+
+    row = _sweep_row(case, "trapezoidal", slip, sinkage)
+    tr = case.track
+    xcp = float(row["centre_of_pressure_m"])
+    lc = linear_contact(case.track_load, tr.width, tr.contact_length, xcp)
+    start, Lc, p1, p2 = (float(v) for v in lc)
+    N = NODE_INTERVALS["trapezoidal"]
+    t = np.linspace(0.0, 1.0, N + 1)
+    ll = Lc * t
+    p = trapezoid_pressure(t, p1, p2, 1.0)  # in the loaded part's coordinate t = x/L_c
+
+    z = bekker_sinkage(p, case.soil.k_c, case.soil.k_phi, case.soil.n, tr.width)
+    nodes = Nodes(seg=["loaded part"] * t.size, chunk=np.zeros(t.size, dtype=int), l=ll,
+                   xc=ll, xpos=start + ll, z=z, theta=np.zeros(t.size), p=p, t=t)
+    return row, nodes, dict(xcp=xcp, start=start, Lc=Lc, p1=p1, p2=p2)
+
+
+def wheeled_nodes(case, model, slip, sinkage):
+    """The rigid or flexible model's sweep row at ``slip``, its nodes, and its profile."""
+
+    row = _sweep_row(case, model, slip, sinkage)
+    s, tr = case.soil, case.track
+    zf = np.array([float(row["front_sinkage_m"])])
+    zr = np.array([float(row["rear_sinkage_m"])])
+    N = NODE_INTERVALS[model]
+    rule = _uniform_rule(N)
+    if model == "rigid":
+        L = tr.contact_length
+        beta = np.radians(tilt_angle(zf, zr, L))
+        prof = rigid_profile(zf, beta, L, rule)
+        labels = ["rigid plate"]
+    else:
+        prof = flexible_profile(zf, zr, tr.wheel_radius, tr.wheel_spacing, rule, tr.exit_rule,
+                                tr.exit_ratio, tr.okello_C)
+        labels = ["ABC front wheel", "CDEF span", "CDEF span, behind the lifted part",
+                  "FGH rear wheel"]
+    ll, xx, zz, th = prof.l[0], prof.x[0], prof.z[0], np.asarray(prof.theta[0], dtype=float)
+    n_chunks = ll.size // (N + 1)
+    # the builders map the rule onto each contact interval in turn: N + 1 nodes each
+    if ll.size != n_chunks * (N + 1) or n_chunks > len(labels) or not all(
+            np.all(np.diff(ll[c * (N + 1):(c + 1) * (N + 1)]) >= 0) for c in range(n_chunks)):
+        raise RuntimeError(f"{model} profile: {ll.size} nodes are not intervals of {N + 1} "
+                           "equally spaced nodes; the node sheet needs updating")
+    keep, seg, chunk = [], [], []
+    for c in range(n_chunks):
+        sl = slice(c * (N + 1), (c + 1) * (N + 1))
+        if ll[sl][-1] - ll[sl][0] <= 1e-12 * max(tr.contact_length, tr.wheel_spacing):
+            continue  # an empty interval (the span does not lift, the rear wheel is out)
+        k = np.arange(c * (N + 1), (c + 1) * (N + 1))
+        keep.append(k)
+        seg += [labels[c]] * k.size
+        chunk += [len(keep) - 1] * k.size
+    keep = np.concatenate(keep)
+    if model == "flexible" and not bool(row["partial_contact"]):
+        seg = [x.replace(", behind the lifted part", "") for x in seg]
+    x0 = float(prof.x_origin[0])
+    nodes = Nodes(seg=seg, chunk=np.array(chunk), l=ll[keep], xc=xx[keep],
+                   xpos=x0 + xx[keep], z=zz[keep], theta=th[keep],
+                   p=bekker_pressure(zz[keep], s.k_c, s.k_phi, s.n, tr.width))
+    return row, nodes, dict(x_origin=x0, prof=prof)
+
+
+@dataclass
+class SheetSums:
+    """A node sheet's trapezoid sums beside trackcalc's values, and their tolerances.
+
+    Forces per track [N]; ``_sh`` the sheet's sums, ``_tc`` trackcalc's
+    (quadrature) values; ``est`` the estimates ``|T(h) - T(2h)|`` of F_s, V,
+    R_p and M; ``x0`` the first contact in the model's frame [m].
+    """
+
+    Wt: float
+    lever_len: float
+    x0: float
+    est: np.ndarray
+    tol: float
+    tol_m: float
+    Fs_sh: float
+    V_sh: float
+    Rp_sh: float
+    M_sh: float
+    Fs_tc: float
+    V_tc: float
+    xbar_tc: float
+    Re_tc: float
+    Ft_tc: float
+    Ri_tc: float
+    Fh_tc: float
+    F_fix: float
+
+    @property
+    def xbar_sh(self):
+        """Centre of the vertical force by the sheet's sums, in the model's frame [m]."""
+        return self.x0 + self.M_sh / self.V_sh
+
+    @property
+    def xbar_tol(self):
+        """Tolerance of :attr:`xbar_sh` from those of the sums [m]."""
+        return (self.tol_m + abs(self.M_sh / self.V_sh) * self.tol) / abs(self.V_sh)
+
+
+def sheet_sums(case, model, nodes, comp, row, x0):
+    """Trapezoid sums over the nodes and over every second node, and trackcalc's values."""
+    nt, Wt = case.vehicle.tracks, case.track_load
+    tr = case.track
+    T = _integrals(nodes, comp)
+    T2 = _integrals(nodes, comp, nodes.halved())
+    est = np.abs(T - T2)
+    # The trapezoid rule of order p >= 1 on halved steps: E(h) ~ (T(h) - T(2h))/(2^p - 1),
+    # so |T(h) - T(2h)| bounds the error; twice it is the stated tolerance.
+    tol = 2.0 * float(np.max(est[:3])) + 1e-9 * Wt
+    lever_len = tr.contact_length if model != "flexible" else tr.wheel_spacing
+    tol_m = 2.0 * float(est[3]) + 1e-9 * Wt * lever_len
+    Fs_sh, V_sh, Rp_sh, M_sh = (float(v) for v in T)
+    return SheetSums(
+        Wt=Wt, lever_len=lever_len, x0=x0, est=est, tol=tol, tol_m=tol_m,
+        Fs_sh=Fs_sh, V_sh=V_sh, Rp_sh=Rp_sh, M_sh=M_sh,
+        Fs_tc=float(row["soil_thrust_N"]) / nt, V_tc=float(row["vertical_force_N"]) / nt,
+        xbar_tc=float(row["centre_of_pressure_m"]),
+        Re_tc=float(row["external_resistance_N"]) / nt,
+        Ft_tc=float(row["tractive_effort_N"]) / nt,
+        Ri_tc=float(row["internal_resistance_N"]) / nt,
+        Fh_tc=float(row["drawbar_pull_N"]) / nt, F_fix=fixed_point(row, nt))
