@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ..sheetlayout import column_letter
+from .formulas import xl_bekker_modulus
 
 __all__ = ["EXACT_RTOL", "Check", "Book", "number_format", "validation", "value_format",
            "LINE_HEIGHT", "wrapped_lines", "fit_row_heights", "Writer", "STATUS_OK",
@@ -87,9 +88,9 @@ def validation(p, ref: str):
     if p.key == "cg_ahead":  # the cross-check of parse_case
         conds.append(f"ABS({ref})<(in_contact_length/2)")
     if p.key == "k_c":
-        conds.append(f"(({ref}/in_width)+in_k_phi)>0")
+        conds.append(f"({xl_bekker_modulus(ref, 'in_k_phi', 'in_width')})>0")
     if p.key == "k_phi":
-        conds.append(f"((in_k_c/in_width)+{ref})>0")
+        conds.append(f"({xl_bekker_modulus('in_k_c', ref, 'in_width')})>0")
     formula = "AND(" + ",".join(conds) + ")"
     if p.kind == "tilt":
         formula = f'OR({ref}="auto",{formula})'

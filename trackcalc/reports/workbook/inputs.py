@@ -40,8 +40,9 @@ from .cells import (
     validation,
     value_format,
 )
+from .formulas import xl_shear_choice, xl_wong_internal_resistance
 
-__all__ = ["EXPLORER_MARK", "write_inputs", "write_uncertainty", "INTERNAL_FORMULA"]
+__all__ = ["EXPLORER_MARK", "write_inputs", "write_uncertainty"]
 
 
 #: Columns of the Inputs table: the key, its value, and the value the results were computed with.
@@ -207,18 +208,6 @@ def write_uncertainty(w: Writer, ws, case: Case):
     page_setup(ws, f"A1:C{row}", landscape=False)
 
 
-#: Formula of Wong's internal resistance per track (docs/model.md, D32): the
-#: vehicle's mass in tonnes times (222 + 3 V[km/h]) N, over the tracks; 0 with the
-#: chapter's fraction, which the sheets apply to F_t themselves.
-_WONG_FORMULA = ('IF(in_internal_resistance_rule="wong",(((in_weight/9.80665)/1000)*'
-                 '(222+(3*(in_speed*3.6))))/in_tracks,0)')
-
-
-#: The internal resistance per track R_i of a tractive effort cell ``{F}``.
-INTERNAL_FORMULA = ('IF(in_internal_resistance_rule="wong",internal_resistance_wong,'
-                     'in_internal_loss*{F})')
-
-
 def _write_acting_inputs(w: Writer, ws, case: Case, hrow: int):
     """The values the case's choices select, as named formula cells beside the inputs.
 
@@ -238,12 +227,16 @@ def _write_acting_inputs(w: Writer, ws, case: Case, hrow: int):
     for j, h in enumerate(("derived from the inputs", "in use", "unit", "how"), start=col):
         w.header(ws, hrow, j, h)
     rows = [
-        ("shear_cohesion", "cohesion of the shear law in use", 'IF(in_shear="soil",in_c,in_c_a)',
+        ("shear_cohesion", "cohesion of the shear law in use",
+         xl_shear_choice("in_shear", "in_c", "in_c_a"),
          Check(law.cohesion), "Pa", '[track] shear: "rubber" c_a (eq. 4.1), "soil" c (eq. 2.11)'),
         ("shear_angle", "friction angle of the shear law in use",
-         'IF(in_shear="soil",in_phi,in_delta)', Check(law.angle), "deg",
+         xl_shear_choice("in_shear", "in_phi", "in_delta"), Check(law.angle), "deg",
          '[track] shear: "rubber" delta (eq. 4.1), "soil" phi (eq. 2.11)'),
-        ("internal_resistance_wong", "Wong's internal resistance per track", _WONG_FORMULA,
+        # the vehicle's mass in tonnes times (222 + 3 V[km/h]) N, over the tracks; 0 with
+        # the chapter's fraction, which the sheets apply to F_t themselves
+        ("internal_resistance_wong", "Wong's internal resistance per track",
+         xl_wong_internal_resistance("in_weight", "in_speed", "in_tracks"),
          Check(wong, atol=1e-12), "N",
          '[track] internal_resistance_rule = "wong": W[t] (222 + 3 V[km/h]) / n_t; else 0'),
     ]

@@ -35,7 +35,36 @@ from .cells import (
     status_style,
     wrapped_lines,
 )
-from .inputs import INTERNAL_FORMULA
+from .formulas import (
+    xl_bekker_modulus,
+    xl_bekker_pressure,
+    xl_bekker_sinkage,
+    xl_centre_of_pressure,
+    xl_compaction_resistance,
+    xl_drawbar_pull,
+    xl_end_pressure,
+    xl_force_centre,
+    xl_friction_drive_limit,
+    xl_internal_resistance,
+    xl_linear_pressure,
+    xl_load_centre,
+    xl_loaded_length,
+    xl_loaded_start,
+    xl_resistance_component,
+    xl_shear_displacement,
+    xl_shear_stress,
+    xl_start_pressure,
+    xl_tan_deg,
+    xl_thrust_component,
+    xl_tilt,
+    xl_track_load,
+    xl_tractive_efficiency,
+    xl_tractive_effort,
+    xl_trapezoid_sum,
+    xl_trapezoid_weight,
+    xl_uniform_pressure,
+    xl_vertical_component,
+)
 from .nodes import (
     NODE_INTERVALS,
     Nodes,
@@ -144,10 +173,10 @@ def _write_node_table(w: Writer, ws, row, case, nodes: Nodes, comp, pre, slip_na
             w.formula(ws, r, 4, f"={pre}_Lc*O{r}", chk("l", nodes.l[k]), fmt="0.000000")
             w.formula(ws, r, 3, f"={pre}_start+D{r}", chk("x", nodes.xpos[k]), fmt="0.000000")
             w.formula(ws, r, 5, f"=D{r}", chk("l", nodes.xc[k]), fmt="0.000000")
-            w.formula(ws, r, 8, f"={pre}_p1+(({pre}_p2-{pre}_p1)*O{r})", chk("p", nodes.p[k]),
-                      fmt="#,##0.000")
-            w.formula(ws, r, 6, f"=(H{r}/{pre}_k)^(1/in_n)", chk("z", nodes.z[k]),
-                      fmt="0.000000")
+            w.formula(ws, r, 8, xl_linear_pressure(f"{pre}_p1", f"{pre}_p2", f"O{r}"),
+                      chk("p", nodes.p[k]), fmt="#,##0.000")
+            w.formula(ws, r, 6, xl_bekker_sinkage(f"H{r}", f"{pre}_k", "in_n"),
+                      chk("z", nodes.z[k]), fmt="0.000000")
             w.value(ws, r, 7, 0.0, fmt="0.000000", style=solver)
         else:
             w.value(ws, r, 3, float(nodes.xpos[k]), fmt="0.000000", style=solver)
@@ -155,27 +184,27 @@ def _write_node_table(w: Writer, ws, row, case, nodes: Nodes, comp, pre, slip_na
             w.value(ws, r, 5, float(nodes.xc[k]), fmt="0.000000", style=solver)
             w.value(ws, r, 6, float(nodes.z[k]), fmt="0.000000", style=solver)
             w.value(ws, r, 7, float(nodes.theta[k]), fmt="0.000000", style=solver)
-            w.formula(ws, r, 8, f"=IF(F{r}>0,{pre}_k*(F{r}^in_n),0)", chk("p", nodes.p[k]),
-                      fmt="#,##0.000")
-        w.formula(ws, r, 9, f"=MAX(0,(D{r}-E{r})+({slip_name}*E{r}))", chk("j", comp["j"][k]),
-                  fmt="0.000000")
-        w.formula(ws, r, 10, f"=(shear_cohesion+(H{r}*{pre}_tand))*(1-EXP(-(I{r}/in_K)))",
-                  chk("tau", comp["tau"][k]), fmt="#,##0.000")
+            w.formula(ws, r, 8, xl_bekker_pressure(f"F{r}", f"{pre}_k", "in_n"),
+                      chk("p", nodes.p[k]), fmt="#,##0.000")
+        w.formula(ws, r, 9, xl_shear_displacement(f"D{r}", f"E{r}", slip_name),
+                  chk("j", comp["j"][k]), fmt="0.000000")
+        w.formula(ws, r, 10, xl_shear_stress("shear_cohesion", f"H{r}", f"{pre}_tand", f"I{r}",
+                                             "in_K"), chk("tau", comp["tau"][k]), fmt="#,##0.000")
         head = k == 0 or chunk[k - 1] != chunk[k]
         tail = k == n - 1 or chunk[k + 1] != chunk[k]
         if head:
-            wf = f"=(D{r + 1}-D{r})/2"
+            wf = xl_trapezoid_weight(f"D{r}", f"D{r + 1}")
         elif tail:
-            wf = f"=(D{r}-D{r - 1})/2"
+            wf = xl_trapezoid_weight(f"D{r - 1}", f"D{r}")
         else:
-            wf = f"=(D{r + 1}-D{r - 1})/2"
+            wf = xl_trapezoid_weight(f"D{r - 1}", f"D{r + 1}")
         w.formula(ws, r, 11, wf, chk("w", wgt[k]), fmt="0.0000000")
-        w.formula(ws, r, 12, f"=in_width*J{r}*COS(G{r})", chk("fs", comp["fs"][k]),
-                  fmt="#,##0.000")
-        w.formula(ws, r, 13, f"=in_width*((H{r}*COS(G{r}))+(J{r}*SIN(G{r})))",
+        w.formula(ws, r, 12, xl_thrust_component("in_width", f"J{r}", f"G{r}"),
+                  chk("fs", comp["fs"][k]), fmt="#,##0.000")
+        w.formula(ws, r, 13, xl_vertical_component("in_width", f"H{r}", f"J{r}", f"G{r}"),
                   chk("fv", comp["fv"][k]), fmt="#,##0.000")
-        w.formula(ws, r, 14, f"=in_width*H{r}*SIN(G{r})", chk("fr", comp["fr"][k]),
-                  fmt="#,##0.000")
+        w.formula(ws, r, 14, xl_resistance_component("in_width", f"H{r}", f"G{r}"),
+                  chk("fr", comp["fr"][k]), fmt="#,##0.000")
     widths = (7, 22, 12, 14, 14, 12, 12, 14, 14, 14, 13, 16, 18, 16, 14)
     for j, wd in enumerate(widths, start=1):
         ws.column_dimensions[column_letter(j)].width = wd
@@ -194,12 +223,12 @@ def _force_items(q: SheetSums, pre):
     Wt, tol, est = q.Wt, q.tol, q.est
     return [
         dict(label="soil thrust", symbol="F_s", unit="N", name=f"{pre}_Fs",
-             formula=f"=SUMPRODUCT({pre}_nodes_w,{pre}_nodes_fs)", tc=q.Fs_tc,
+             formula=xl_trapezoid_sum(f"{pre}_nodes_w", f"{pre}_nodes_fs"), tc=q.Fs_tc,
              estimate=float(est[0]),
              check=Check(q.Fs_tc, rtol=0, atol=tol, exact=q.Fs_sh, scale=Wt),
              note="eq. 4.9 / 4.23: sum of w × b tau cos(theta)"),
         dict(label="vertical force", symbol="V", unit="N", name=f"{pre}_V",
-             formula=f"=SUMPRODUCT({pre}_nodes_w,{pre}_nodes_fv)", tc=q.V_tc,
+             formula=xl_trapezoid_sum(f"{pre}_nodes_w", f"{pre}_nodes_fv"), tc=q.V_tc,
              estimate=float(est[1]),
              check=Check(q.V_tc, rtol=0, atol=tol, exact=q.V_sh, scale=Wt),
              note="eq. 4.10 / 4.22: sum of w × b (p cos + tau sin); carries W_t"),
@@ -220,20 +249,24 @@ def _resistance_items(q: SheetSums, model, pre, Rc):
         Re_note = "eq. 4.30 at the peak sinkage (D5), closed form"
     else:
         items.append(dict(label="pressure resistance", symbol="R_p", unit="N",
-                          name=f"{pre}_Rp", formula=f"=SUMPRODUCT({pre}_nodes_w,{pre}_nodes_fr)",
+                          name=f"{pre}_Rp",
+                          formula=xl_trapezoid_sum(f"{pre}_nodes_w", f"{pre}_nodes_fr"),
                           tc=q.Re_tc - (Rc[1] if Rc else 0.0), estimate=float(est[2]),
                           check=Check(q.Re_tc - (Rc[1] if Rc else 0.0), rtol=0, atol=tol,
                                       exact=q.Rp_sh, scale=Wt),
                           note="eq. 4.12 / 4.31: sum of w × b p sin(theta)"))
         items.append(dict(label="first moment of V about the first contact", symbol="M",
                           unit="N m", name=f"{pre}_M",
-                          formula=f"=SUMPRODUCT({pre}_nodes_w,{pre}_nodes_fv,{pre}_nodes_x)",
+                          formula=xl_trapezoid_sum(f"{pre}_nodes_w", f"{pre}_nodes_fv",
+                                                   f"{pre}_nodes_x"),
                           tc=(q.xbar_tc - q.x0) * q.V_tc, estimate=float(est[3]),
                           check=Check((q.xbar_tc - q.x0) * q.V_tc, rtol=0, atol=q.tol_m,
                                       exact=q.M_sh, scale=Wt * q.lever_len),
                           note="sum of w × x × b (p cos + tau sin)"))
         items.append(dict(label="centre of the vertical force", symbol="x_V", unit="m",
-                          name=f"{pre}_xV", formula=f"={pre}_x0+({pre}_M/{pre}_V)", tc=q.xbar_tc,
+                          name=f"{pre}_xV",
+                          formula=xl_force_centre(f"{pre}_x0", f"{pre}_M", f"{pre}_V"),
+                          tc=q.xbar_tc,
                           check=Check(q.xbar_tc, rtol=0, atol=q.xbar_tol, exact=q.xbar_sh,
                                       scale=q.lever_len),
                           note="x_origin + M/V (the model's frame)"))
@@ -269,16 +302,17 @@ def _performance_items(case, q: SheetSums, model, pre, row, Re_sh):
     eta_tol = 3.0 * tol / max(abs(Ft_tc), 1e-300) + 1e-12
     return [
         dict(label="tractive effort per track", symbol="F_t", unit="N", name=f"{pre}_Ft",
-             formula=f"=MIN({pre}_Fs,{pre}_Fmax)", tc=Ft_tc,
+             formula=xl_tractive_effort(f"{pre}_Fs", f"{pre}_Fmax"), tc=Ft_tc,
              check=Check(Ft_tc, rtol=0, atol=tol, exact=Ft_sh, scale=Wt),
              note="D8: MIN(F_s, F_max), eq. 4.32"),
         dict(label="internal resistance per track", symbol="R_i", unit="N", name=f"{pre}_Ri",
-             formula="=" + INTERNAL_FORMULA.format(F=f"{pre}_Ft"), tc=Ri_tc,
+             formula=xl_internal_resistance(f"{pre}_Ft"), tc=Ri_tc,
              check=Check(Ri_tc, rtol=0, atol=tol, exact=Ri_sh, scale=Wt),
              note=("D32: Wong's R_in / n_t (internal_resistance_wong)"
                    if tr.internal_resistance_rule == "wong" else "section 4.6: f_i F_t")),
         dict(label="drawbar pull per track", symbol="F", unit="N", name=f"{pre}_Fh",
-             formula=f"={pre}_Ft-{pre}_Re-{pre}_Ri", tc=Fh_tc, bold=True,
+             formula=xl_drawbar_pull(f"{pre}_Ft", f"{pre}_Re", f"{pre}_Ri"), tc=Fh_tc,
+             bold=True,
              check=Check(Fh_tc, rtol=0, atol=2 * tol, exact=Fh_sh, scale=Wt),
              note="eqs. 4.29, 4.33: F_t - R_e - R_i"),
         dict(label="tractive effort (vehicle)", symbol="F_t", unit="N",
@@ -302,7 +336,7 @@ def _performance_items(case, q: SheetSums, model, pre, row, Re_sh):
              check=Check(float(row["net_traction_ratio"]), rtol=0, atol=2 * tol / Wt,
                          exact=nt * Fh_sh / W, scale=1.0), note="F_h/W"),
         dict(label="tractive efficiency", symbol="eta", unit="-", bold=True,
-             formula=f"=IF(AND({pre}_Fh>0,{pre}_Ft>0),({pre}_Fh/{pre}_Ft)*(1-{pre}_slip),0)",
+             formula=xl_tractive_efficiency(f"{pre}_Fh", f"{pre}_Ft", f"{pre}_slip"),
              tc=float(row["tractive_efficiency"]),
              check=Check(float(row["tractive_efficiency"]), rtol=0, atol=eta_tol, exact=eta_sh,
                          scale=1.0),
@@ -328,8 +362,8 @@ def _moment_items(case, q: SheetSums, model, pre, row):
     load = (0.5 * q.lever_len - case.vehicle.cg_ahead) * math.cos(beta) + \
         q.F_fix * case.vehicle.drawbar_height / q.Wt
     load_centre = dict(label="load centre", symbol="x_W", unit="m", name=f"{pre}_xW",
-                       formula=(f"=(({lever}/2)-in_cg_ahead)*COS({pre}_beta)+"
-                                f"(({pre}_Fsolve*in_drawbar_height)/{pre}_Wt)"),
+                       formula=xl_load_centre(lever, "in_cg_ahead", f"{pre}_beta",
+                                              f"{pre}_Fsolve", "in_drawbar_height", f"{pre}_Wt"),
                        check=Check(load, atol=1e-12 * q.lever_len),
                        note="D24: (lever/2 - e) cos(beta) + F h/W_t")
     residual = dict(label="moment residual x_V - x_W", symbol="", unit="m",
@@ -395,19 +429,21 @@ def _common_items(case, pre, slip, F_fix):
     ]
     derived = [
         dict(label="load on one track", symbol="W_t", unit="N", name=f"{pre}_Wt",
-             formula="=in_weight/in_tracks", check=Check(Wt, atol=1e-12 * Wt),
+             formula=xl_track_load("in_weight", "in_tracks"), check=Check(Wt, atol=1e-12 * Wt),
              note="D1: W/n_t"),
         dict(label="Bekker modulus", symbol="k", unit="N/m^(n+2)", name=f"{pre}_k",
-             formula="=(in_k_c/in_width)+in_k_phi", check=Check(k), fmt="#,##0.000",
+             formula=xl_bekker_modulus("in_k_c", "in_k_phi", "in_width"), check=Check(k),
+             fmt="#,##0.000",
              note="eq. 2.1: k_c/b + k_phi"),
         dict(label="tan(phi)" if soil_shear else "tan(delta)",
              symbol="tan φ" if soil_shear else "tan δ", unit="-", name=f"{pre}_tand",
-             formula="=TAN(RADIANS(shear_angle))",
+             formula=xl_tan_deg("shear_angle"),
              check=Check(math.tan(math.radians(case.shear_law.angle))),
              note="eq. 2.11 ([track] shear = soil)" if soil_shear else "eq. 4.1"),
         dict(label="friction-drive limit per track", symbol="F_max", unit="N",
              name=f"{pre}_Fmax",
-             formula="=in_pretension*(EXP(in_drive_friction*RADIANS(in_wrap_angle))-1)",
+             formula=xl_friction_drive_limit("in_pretension", "in_drive_friction",
+                                             "in_wrap_angle"),
              check=Check(Fmax), note="eq. 4.32 corrected (D3)"),
     ]
     return solver, derived
@@ -426,38 +462,39 @@ def _trapezoidal_items(case, pre, row, geo):
     Re = float(compaction_resistance(zmax, s.k_c, s.k_phi, s.n, b))
     derived = [
         dict(label="mean pressure", symbol="p̄", unit="Pa", name=f"{pre}_pbar",
-             formula=f"={pre}_Wt/(in_width*in_contact_length)", check=Check(pbar),
+             formula=xl_uniform_pressure(f"{pre}_Wt", "in_width", "in_contact_length"),
+             check=Check(pbar),
              note="eq. 4.4: (p_1 + p_2)/2 = W_t/(bL)"),
         dict(label="centre of pressure from the front", symbol="x_cp", unit="m",
              name=f"{pre}_xcp",
-             formula=(f"=(in_contact_length/2)-in_cg_ahead+"
-                      f"(({pre}_Fsolve*in_drawbar_height)/{pre}_Wt)"),
+             formula=xl_centre_of_pressure("in_contact_length", "in_cg_ahead", f"{pre}_Fsolve",
+                                           "in_drawbar_height", f"{pre}_Wt"),
              check=Check(xcp, atol=1e-12 * L), note="D6: L/2 - e + F h/W_t"),
         dict(label="relative centre of pressure", symbol="u", unit="-", name=f"{pre}_u",
              formula=f"={pre}_xcp/in_contact_length", check=Check(u), note="x_cp/L"),
         dict(label="loaded length", symbol="L_c", unit="m", name=f"{pre}_Lc",
-             formula=(f"=IF({pre}_u>2/3,3*(1-{pre}_u),IF({pre}_u<1/3,3*{pre}_u,1))"
-                      "*in_contact_length"),
+             formula=xl_loaded_length(f"{pre}_u", "in_contact_length"),
              check=Check(Lc), note="D7: 3(L - x_cp) or 3 x_cp beyond the third points"),
         dict(label="start of the loaded part", symbol="x_0", unit="m", name=f"{pre}_start",
-             formula=f"=IF({pre}_u>2/3,in_contact_length-{pre}_Lc,0)",
+             formula=xl_loaded_start(f"{pre}_u", "in_contact_length", f"{pre}_Lc"),
              check=Check(start, atol=1e-12 * L), note="D7"),
         dict(label="pressure at the start of the loaded part", symbol="p_1", unit="Pa",
              name=f"{pre}_p1",
-             formula=(f"=IF({pre}_u>2/3,0,IF({pre}_u<1/3,(2*{pre}_pbar*in_contact_length)"
-                      f"/{pre}_Lc,2*{pre}_pbar*(2-(3*{pre}_u))))"),
+             formula=xl_start_pressure(f"{pre}_u", f"{pre}_pbar", "in_contact_length",
+                                       f"{pre}_Lc"),
              check=Check(p1, atol=1e-12 * pbar), note="eqs. 4.4–4.6 and D7"),
         dict(label="pressure at the end of the loaded part", symbol="p_2", unit="Pa",
              name=f"{pre}_p2",
-             formula=(f"=IF({pre}_u>2/3,(2*{pre}_pbar*in_contact_length)/{pre}_Lc,"
-                      f"IF({pre}_u<1/3,0,2*{pre}_pbar*((3*{pre}_u)-1)))"),
+             formula=xl_end_pressure(f"{pre}_u", f"{pre}_pbar", "in_contact_length",
+                                     f"{pre}_Lc"),
              check=Check(p2, atol=1e-12 * pbar), note="eqs. 4.4–4.6 and D7"),
         dict(label="peak sinkage", symbol="z_max", unit="m", name=f"{pre}_zmax",
-             formula=f"=(MAX({pre}_p1,{pre}_p2)/{pre}_k)^(1/in_n)", check=Check(zmax),
+             formula=xl_bekker_sinkage(f"MAX({pre}_p1,{pre}_p2)", f"{pre}_k", "in_n"),
+             check=Check(zmax),
              note="eq. 2.1 at the peak pressure (D5)"),
         dict(label="compaction resistance at the peak sinkage", symbol="R_c", unit="N",
              name=f"{pre}_Rc",
-             formula=f"=(in_width*{pre}_k*({pre}_zmax^(in_n+1)))/(in_n+1)",
+             formula=xl_compaction_resistance(f"{pre}_zmax", f"{pre}_k", "in_n", "in_width"),
              check=Check(Re, atol=1e-12 * Wt), note="eq. 4.30 generalised (D5)"),
     ]
     return [], derived, {}
@@ -478,12 +515,13 @@ def _rigid_items(case, pre, row, geo):
              value=float(row["contact_length_m"])),
     ]
     derived = [dict(label="tilt", symbol="β", unit="rad", name=f"{pre}_beta",
-                    formula=f"=ASIN(({pre}_zr-{pre}_zf)/in_contact_length)",
+                    formula=xl_tilt(f"{pre}_zf", f"{pre}_zr", "in_contact_length"),
                     check=Check(beta, atol=1e-15),
                     note="sin(beta) = (z_rear - z_f)/L")]
     z0 = max(zf, 0.0)
     Rc = float(compaction_resistance(z0, s.k_c, s.k_phi, s.n, tr.width))
-    extra = {"compaction": (f"=(in_width*{pre}_k*(MAX({pre}_zf,0)^(in_n+1)))/(in_n+1)", Rc),
+    compaction = xl_compaction_resistance(f"MAX({pre}_zf,0)", f"{pre}_k", "in_n", "in_width")
+    extra = {"compaction": (compaction, Rc),
              "x_origin": geo["x_origin"]}
     return solver, derived, extra
 

@@ -18,13 +18,24 @@ from ...equations.soil import bekker_modulus, bekker_sinkage
 from ...models.case import Case
 from ..sheetlayout import column_letter, page_setup
 from .cells import LINE_HEIGHT, Check, Writer, bold, number_format, wrapped_lines
-from .inputs import INTERNAL_FORMULA
+from .formulas import (
+    xl_bekker_modulus,
+    xl_bekker_sinkage,
+    xl_compaction_resistance,
+    xl_drawbar_pull,
+    xl_drive_limited,
+    xl_friction_drive_limit,
+    xl_friction_limit,
+    xl_internal_resistance,
+    xl_shear_factor,
+    xl_shear_length_ratio,
+    xl_track_load,
+    xl_tractive_efficiency,
+    xl_tractive_effort,
+    xl_uniform_pressure,
+)
 
 __all__ = ["write_uniform"]
-
-
-_SHEAR_FACTOR = ("IF({x}<0.05,{x}*(1/2-{x}*(1/6-{x}*(1/24-{x}*(1/120-{x}*(1/720-{x}*"
-                 "(1/5040-{x}/40320)))))),1-((1-EXP(-{x}))/{x}))")
 
 
 def _flim_note(case: Case) -> str:
@@ -56,22 +67,26 @@ def write_uniform(w: Writer, ws, case: Case, df):
     Flim = tr.width * tr.contact_length * float(case.shear_law.strength(p))
     Fmax = float(friction_drive_limit(tr.pretension, tr.drive_friction, tr.wrap_angle))
     derived = [
-        ("load on one track", "W_t", "uf_Wt", "in_weight/in_tracks", Wt, "N",
+        ("load on one track", "W_t", "uf_Wt", xl_track_load("in_weight", "in_tracks"), Wt, "N",
          "D1: W_t = W / n_t"),
-        ("ground pressure", "p", "uf_p", "uf_Wt/(in_width*in_contact_length)", p, "Pa",
+        ("ground pressure", "p", "uf_p", xl_uniform_pressure("uf_Wt", "in_width",
+                                                             "in_contact_length"), p, "Pa",
          "eq. 4.3: p = W_t/(b L)"),
-        ("Bekker modulus", "k", "uf_k", "(in_k_c/in_width)+in_k_phi", k, "N/m^(n+2)",
+        ("Bekker modulus", "k", "uf_k", xl_bekker_modulus("in_k_c", "in_k_phi", "in_width"), k,
+         "N/m^(n+2)",
          "eq. 2.1: k = k_c/b + k_phi"),
-        ("sinkage", "z", "uf_z", "(uf_p/uf_k)^(1/in_n)", z, "m",
+        ("sinkage", "z", "uf_z", xl_bekker_sinkage("uf_p", "uf_k", "in_n"), z, "m",
          "eq. 2.1 inverted: z = (p/k)^(1/n)"),
         ("compaction resistance per track", "R_e", "uf_Re",
-         "(in_width*uf_k*(uf_z^(in_n+1)))/(in_n+1)", Re, "N",
+         xl_compaction_resistance("uf_z", "uf_k", "in_n", "in_width"), Re, "N",
          "eq. 4.30: R_e = b k z^(n+1)/(n+1)"),
         ("friction limit of the thrust", "F_lim", "uf_Flim",
-         "(in_width*in_contact_length*shear_cohesion)+(uf_Wt*TAN(RADIANS(shear_angle)))",
+         xl_friction_limit("in_width", "in_contact_length", "shear_cohesion", "uf_Wt",
+                           "shear_angle"),
          Flim, "N", _flim_note(case)),
         ("friction-drive limit per track", "F_max", "uf_Fmax",
-         "in_pretension*(EXP(in_drive_friction*RADIANS(in_wrap_angle))-1)", Fmax, "N",
+         xl_friction_drive_limit("in_pretension", "in_drive_friction", "in_wrap_angle"), Fmax,
+         "N",
          "eq. 4.32 corrected (D3): T_0 (exp(mu theta_w) - 1)"),
     ]
     for j, h in enumerate(("quantity", "symbol", "value", "unit", "equation"), start=1):
@@ -92,15 +107,16 @@ def write_uniform(w: Writer, ws, case: Case, df):
     r += 1
     cols = [
         ("slip i [-]", None, "0.000"),
-        ("i L / K [-]", "({A}*in_contact_length)/in_K", "0.000000"),
-        ("mean shear factor 1 - K/(iL) (1 - exp(-iL/K)) [-]", _SHEAR_FACTOR.format(x="{B}"),
+        ("i L / K [-]", xl_shear_length_ratio("{A}", "in_contact_length", "in_K"), "0.000000"),
+        ("mean shear factor 1 - K/(iL) (1 - exp(-iL/K)) [-]", xl_shear_factor("{B}"),
          "0.000000000"),
         ("soil thrust per track F_s [N]", "uf_Flim*{C}", "#,##0.000"),
-        ("tractive effort per track F_t = MIN(F_s, F_max) [N]", "MIN({D},uf_Fmax)",
-         "#,##0.000"),
+        ("tractive effort per track F_t = MIN(F_s, F_max) [N]",
+         xl_tractive_effort("{D}", "uf_Fmax"), "#,##0.000"),
         ("compaction resistance per track R_e [N]", "uf_Re", "#,##0.000"),
-        (_ri_header(case), INTERNAL_FORMULA.format(F="{E}"), "#,##0.000"),
-        ("drawbar pull per track F = F_t - R_e - R_i [N]", "{E}-{F}-{G}", "#,##0.000"),
+        (_ri_header(case), xl_internal_resistance("{E}"), "#,##0.000"),
+        ("drawbar pull per track F = F_t - R_e - R_i [N]", xl_drawbar_pull("{E}", "{F}", "{G}"),
+         "#,##0.000"),
         ("tractive effort F_t [N]", "in_tracks*{E}", "#,##0.000"),
         ("external resistance R_e [N]", "in_tracks*{F}", "#,##0.000"),
         ("internal resistance R_i [N]", "in_tracks*{G}", "#,##0.000"),
@@ -108,9 +124,9 @@ def write_uniform(w: Writer, ws, case: Case, df):
         ("drawbar pull F_h [N]", "in_tracks*{H}", "#,##0.000"),
         ("traction coefficient C_ct = F_t/W [-]", "{I}/in_weight", "0.000000"),
         ("net traction ratio F_h/W [-]", "{M}/in_weight", "0.000000"),
-        ("tractive efficiency (F_h/F_t)(1 - i) [-]", "IF(AND({M}>0,{I}>0),({M}/{I})*(1-{A}),0)",
+        ("tractive efficiency (F_h/F_t)(1 - i) [-]", xl_tractive_efficiency("{M}", "{I}", "{A}"),
          "0.000000"),
-        ("drive limited", 'IF({D}>uf_Fmax,"yes","no")', None),
+        ("drive limited", xl_drive_limited("{D}", "uf_Fmax"), None),
     ]
     hrow = r
     for j, (h, _, _) in enumerate(cols, start=1):

@@ -1,0 +1,230 @@
+"""The text of every Excel formula of the calculation workbook that carries an equation.
+
+One builder per formula: each takes the cell references or defined names of
+its operands (text such as ``"uf_p"``, ``"H12"``, ``"in_width"``, or a
+template field such as ``"{B}"`` that a sheet fills in per row) and returns
+the formula's text without the leading ``=``.  The Uniform sheet, the node
+sheets and the Inputs sheet's validation compose these, so that a formula
+the workbook repeats from :mod:`trackcalc.equations` is typed once.  The
+bookkeeping between cells (a reference, a difference of two results, the
+vehicle's ``in_tracks *`` a track's force) stays with the sheet that writes
+it.
+
+Examples
+--------
+>>> xl_bekker_sinkage("uf_p", "uf_k", "in_n")
+'(uf_p/uf_k)^(1/in_n)'
+>>> xl_compaction_resistance("MAX(rg_zf,0)", "rg_k", "in_n", "in_width")
+'(in_width*rg_k*(MAX(rg_zf,0)^(in_n+1)))/(in_n+1)'
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "xl_tan_deg", "xl_shear_choice", "xl_track_load", "xl_uniform_pressure",
+    "xl_bekker_modulus", "xl_bekker_sinkage", "xl_bekker_pressure",
+    "xl_compaction_resistance", "xl_friction_limit", "xl_shear_length_ratio",
+    "xl_shear_factor", "xl_friction_drive_limit", "xl_tractive_effort", "xl_drive_limited",
+    "xl_wong_internal_resistance", "xl_internal_resistance", "xl_drawbar_pull",
+    "xl_tractive_efficiency", "xl_shear_displacement", "xl_shear_stress",
+    "xl_thrust_component", "xl_vertical_component", "xl_resistance_component",
+    "xl_trapezoid_weight", "xl_trapezoid_sum", "xl_force_centre", "xl_linear_pressure",
+    "xl_centre_of_pressure", "xl_loaded_length", "xl_loaded_start", "xl_start_pressure",
+    "xl_end_pressure", "xl_tilt", "xl_load_centre",
+]
+
+
+# ---------------------------------------------------------------------------
+# the soil and the shear law
+
+
+def xl_tan_deg(angle):
+    """tan of an angle in degrees."""
+    return f"TAN(RADIANS({angle}))"
+
+
+def xl_shear_choice(law, soil, rubber):
+    """The soil's value where ``[track] shear = "soil"`` (eq. 2.11), else the rubber's (4.1)."""
+    return f'IF({law}="soil",{soil},{rubber})'
+
+
+def xl_bekker_modulus(k_c, k_phi, width):
+    """Bekker's modulus k = k_c/b + k_phi (eq. 2.1)."""
+    return f"({k_c}/{width})+{k_phi}"
+
+
+def xl_bekker_sinkage(pressure, modulus, n):
+    """Sinkage under a pressure, eq. 2.1 inverted: z = (p/k)^(1/n)."""
+    return f"({pressure}/{modulus})^(1/{n})"
+
+
+def xl_bekker_pressure(sinkage, modulus, n):
+    """Bekker's pressure k z^n (eq. 2.1), 0 where the track is out of the soil."""
+    return f"IF({sinkage}>0,{modulus}*({sinkage}^{n}),0)"
+
+
+def xl_compaction_resistance(sinkage, modulus, n, width):
+    """Compaction resistance R_c = b k z^(n+1)/(n+1) (eq. 4.30)."""
+    return f"({width}*{modulus}*({sinkage}^({n}+1)))/({n}+1)"
+
+
+def xl_shear_displacement(arc_length, horizontal_distance, slip):
+    """Shear displacement j = (l - x) + i x, never negative (eq. 4.25)."""
+    return f"MAX(0,({arc_length}-{horizontal_distance})+({slip}*{horizontal_distance}))"
+
+
+def xl_shear_stress(cohesion, pressure, tan_angle, displacement, K):
+    """Shear stress (c + p tan(delta)) (1 - exp(-j/K)) (eqs. 4.1, 4.2)."""
+    return f"({cohesion}+({pressure}*{tan_angle}))*(1-EXP(-({displacement}/{K})))"
+
+
+# ---------------------------------------------------------------------------
+# the uniform track (closed form)
+
+
+def xl_track_load(weight, tracks):
+    """Load on one track W_t = W/n_t (D1)."""
+    return f"{weight}/{tracks}"
+
+
+def xl_uniform_pressure(load, width, length):
+    """Mean ground pressure p = W_t/(b L) (eqs. 4.3, 4.4)."""
+    return f"{load}/({width}*{length})"
+
+
+def xl_friction_limit(width, length, cohesion, load, angle):
+    """Friction limit of the thrust b L c + W_t tan(delta) over the contact (eq. 4.1)."""
+    return f"({width}*{length}*{cohesion})+({load}*{xl_tan_deg(angle)})"
+
+
+def xl_shear_length_ratio(slip, length, K):
+    """i L/K, the argument of the mean shear factor."""
+    return f"({slip}*{length})/{K}"
+
+
+def xl_shear_factor(x):
+    """Mean shear factor 1 - (1 - exp(-x))/x of a uniform track, x = i L/K (eq. 4.9, D2).
+
+    Below x = 0.05 its Taylor series (to x^7), where the closed form loses
+    digits to cancellation; 0 at x = 0.
+    """
+    return (f"IF({x}<0.05,{x}*(1/2-{x}*(1/6-{x}*(1/24-{x}*(1/120-{x}*(1/720-{x}*"
+            f"(1/5040-{x}/40320)))))),1-((1-EXP(-{x}))/{x}))")
+
+
+# ---------------------------------------------------------------------------
+# drive, losses and performance
+
+
+def xl_friction_drive_limit(pretension, friction, wrap_angle):
+    """Friction-drive limit T_0 (exp(mu theta_w) - 1), the wrap angle in degrees (4.32, D3)."""
+    return f"{pretension}*(EXP({friction}*RADIANS({wrap_angle}))-1)"
+
+
+def xl_tractive_effort(thrust, limit):
+    """Tractive effort F_t = MIN(F_s, F_max) (D8, eq. 4.32)."""
+    return f"MIN({thrust},{limit})"
+
+
+def xl_drive_limited(thrust, limit):
+    """``yes`` where the soil would carry more thrust than the drive passes on."""
+    return f'IF({thrust}>{limit},"yes","no")'
+
+
+def xl_wong_internal_resistance(weight, speed, tracks, rule="in_internal_resistance_rule"):
+    """Wong's internal resistance per track, W[t] (222 + 3 V[km/h]) N / n_t (D32); else 0."""
+    return (f'IF({rule}="wong",((({weight}/9.80665)/1000)*(222+(3*({speed}*3.6))))/{tracks},'
+            "0)")
+
+
+def xl_internal_resistance(tractive_effort, wong="internal_resistance_wong",
+                           rule="in_internal_resistance_rule", loss="in_internal_loss"):
+    """Internal resistance per track: Wong's (D32), or the fraction f_i F_t (section 4.6)."""
+    return f'IF({rule}="wong",{wong},{loss}*{tractive_effort})'
+
+
+def xl_drawbar_pull(tractive_effort, external, internal):
+    """Drawbar pull F = F_t - R_e - R_i (eqs. 4.29, 4.33)."""
+    return f"{tractive_effort}-{external}-{internal}"
+
+
+def xl_tractive_efficiency(drawbar_pull, tractive_effort, slip):
+    """Tractive efficiency (F_h/F_t)(1 - i), 0 where F_h or F_t <= 0 (eq. 4.35, D13)."""
+    return (f"IF(AND({drawbar_pull}>0,{tractive_effort}>0),"
+            f"({drawbar_pull}/{tractive_effort})*(1-{slip}),0)")
+
+
+# ---------------------------------------------------------------------------
+# the node sheets
+
+
+def xl_thrust_component(width, shear_stress, slope):
+    """Thrust per unit length b tau cos(theta) (eqs. 4.9, 4.23)."""
+    return f"{width}*{shear_stress}*COS({slope})"
+
+
+def xl_vertical_component(width, pressure, shear_stress, slope):
+    """Vertical force per unit length b (p cos(theta) + tau sin(theta)) (eqs. 4.10, 4.22)."""
+    return f"{width}*(({pressure}*COS({slope}))+({shear_stress}*SIN({slope})))"
+
+
+def xl_resistance_component(width, pressure, slope):
+    """Pressure resistance per unit length b p sin(theta) (eqs. 4.12, 4.31)."""
+    return f"{width}*{pressure}*SIN({slope})"
+
+
+def xl_trapezoid_weight(before, after):
+    """Trapezoid weight of a node, half the arc length between its neighbours (or ends)."""
+    return f"({after}-{before})/2"
+
+
+def xl_trapezoid_sum(weights, *factors):
+    """Trapezoid rule: the sum of the weights times the product of the factors."""
+    return f"SUMPRODUCT({','.join((weights, *factors))})"
+
+
+def xl_force_centre(origin, moment, force):
+    """Position of a force's resultant, x_0 + M/V, from its first moment about x_0."""
+    return f"{origin}+({moment}/{force})"
+
+
+def xl_linear_pressure(start, end, fraction):
+    """Pressure along a straight-line distribution, p_1 + (p_2 - p_1) t (eq. 4.2)."""
+    return f"{start}+(({end}-{start})*{fraction})"
+
+
+def xl_centre_of_pressure(length, cg_ahead, drawbar_pull, hitch_height, load):
+    """Centre of pressure from the front, L/2 - e + F h/W_t (D6)."""
+    return f"({length}/2)-{cg_ahead}+(({drawbar_pull}*{hitch_height})/{load})"
+
+
+def xl_loaded_length(u, length):
+    """Loaded length: 3(L - x_cp) or 3 x_cp beyond the third points, else L (D7)."""
+    return f"IF({u}>2/3,3*(1-{u}),IF({u}<1/3,3*{u},1))*{length}"
+
+
+def xl_loaded_start(u, length, loaded_length):
+    """Start of the loaded part from the front (D7)."""
+    return f"IF({u}>2/3,{length}-{loaded_length},0)"
+
+
+def xl_start_pressure(u, mean, length, loaded_length):
+    """Pressure at the start of the loaded part (eqs. 4.4–4.6, D7)."""
+    return (f"IF({u}>2/3,0,IF({u}<1/3,(2*{mean}*{length})/{loaded_length},"
+            f"2*{mean}*(2-(3*{u}))))")
+
+
+def xl_end_pressure(u, mean, length, loaded_length):
+    """Pressure at the end of the loaded part (eqs. 4.4–4.6, D7)."""
+    return (f"IF({u}>2/3,(2*{mean}*{length})/{loaded_length},"
+            f"IF({u}<1/3,0,2*{mean}*((3*{u})-1)))")
+
+
+def xl_tilt(front_sinkage, rear_sinkage, length):
+    """Tilt of a rigid track, sin(beta) = (z_rear - z_f)/L, in radians (eq. 4.17)."""
+    return f"ASIN(({rear_sinkage}-{front_sinkage})/{length})"
+
+
+def xl_load_centre(lever, cg_ahead, tilt, drawbar_pull, hitch_height, load):
+    """Load centre of the tilted vehicle, (lever/2 - e) cos(beta) + F h/W_t (D24)."""
+    return f"(({lever}/2)-{cg_ahead})*COS({tilt})+(({drawbar_pull}*{hitch_height})/{load})"
