@@ -80,6 +80,8 @@ __all__ = [
     "shear_displacement",
     "ContactForces",
     "integrate_contact_stresses",
+    "stress_components",
+    "uniform_thrust",
 ]
 
 #: Gauss–Legendre points per panel.
@@ -451,3 +453,136 @@ def integrate_contact_stresses(arc_length, horizontal_distance, slope, weights, 
         moment = b * np.sum(dv * x, axis=-1)
         resistance = b * np.sum(wp * p * sin_t, axis=-1)
     return ContactForces(thrust=thrust, vertical=vertical, resistance=resistance, moment=moment)
+
+
+def stress_components(pressure, shear_stress, slope, width):
+    r"""Force components per unit length of track of the stresses at contact nodes.
+
+    Parameters
+    ----------
+    pressure : array_like
+        normal pressure p at each node [Pa]
+    shear_stress : array_like
+        shear stress tau at each node, along the track surface [Pa]
+    slope : array_like
+        slope angle theta of the track surface at each node [rad]
+    width : float
+        track width b [m]
+
+    Returns
+    -------
+    thrust, vertical, resistance : ndarray
+        per unit length of track: the horizontal component of the shear
+        stress, the vertical force the soil carries, and the horizontal
+        component of the normal pressure (positive rearwards); each of the
+        broadcast shape of the inputs [N/m]
+
+    Raises
+    ------
+    InputError
+        for a width that is not positive.
+
+    Notes
+    -----
+    .. math::
+
+        \frac{dF_t}{d\ell} = b\,\tau\cos\theta, \quad
+        \frac{dW}{d\ell} = b\,(p\cos\theta + \tau\sin\theta), \quad
+        \frac{dR}{d\ell} = b\,p\sin\theta
+
+    The integrands of eqs. 4.9 and 4.23 (thrust), 4.10 and 4.22 (vertical
+    force) and 4.12 and 4.31 (pressure resistance), in the angle convention
+    of :func:`integrate_contact_stresses`, which integrates the same
+    components over the nodes with its quadrature weights (folded into the
+    stresses before the products, so it does not call this function).  The
+    node-by-node sheets of the calculation workbook sum these by the
+    trapezoid rule.  Valid where the integrator is (the module's Notes).
+
+    Examples
+    --------
+    20 kPa and 5 kPa on a 0.4 m wide track, level and sloping by 0.1 rad:
+
+    >>> thrust, vertical, resistance = stress_components(20e3, 5e3, [0.0, 0.1], 0.4)
+    >>> thrust.round(3).tolist(), vertical.round(3).tolist(), resistance.round(3).tolist()
+    ([2000.0, 1990.008], [8000.0, 8159.7], [0.0, 798.667])
+    """
+    b = check_range("width", width, 0, lo_open=True, unit="m")
+    p = np.asarray(pressure, dtype=float)
+    tau = np.asarray(shear_stress, dtype=float)
+    theta = np.asarray(slope, dtype=float)
+    cos_t, sin_t = np.cos(theta), np.sin(theta)
+    out = b * tau * cos_t, b * (p * cos_t + tau * sin_t), b * p * sin_t
+    shape = np.broadcast_shapes(*(f.shape for f in out))
+    return tuple(f if f.shape == shape else np.broadcast_to(f, shape).copy() for f in out)
+
+
+def uniform_thrust(slip, load, contact_length, width, c_a, delta, K):
+    r"""Thrust of a flat track under uniform pressure, in closed form (Wong).
+
+    Parameters
+    ----------
+    slip : array_like
+        slip i, in [0, 1] [-]
+    load : array_like
+        vertical load W_t on the track, >= 0 [N]
+    contact_length : float
+        contact length L, > 0 [m]
+    width : float
+        track width b, > 0 [m]
+    c_a : float
+        soil–rubber adhesion (the soil's cohesion c where the soil shears on
+        itself, eq. 2.11) [Pa]
+    delta : float
+        soil–rubber friction angle (the soil's phi there), in [0, 90) [deg]
+    K : float
+        frictional deformation modulus, > 0 [m]
+
+    Returns
+    -------
+    F : ndarray
+        soil thrust of the track [N]
+
+    Raises
+    ------
+    InputError
+        for a value outside its range.
+
+    Notes
+    -----
+    .. math::
+
+        F = (b L c_a + W_t \tan\delta)
+            \left[1 - \frac{K}{iL}\left(1 - e^{-iL/K}\right)\right]
+
+    :func:`integrate_contact_stresses` of eq. 4.2 over a flat contact under
+    the uniform pressure :math:`W_t/(bL)` of eq. 4.3 (eq. 4.9, D2), done by
+    hand [4]_: the friction limit :math:`c_a + p\tan\delta` (eq. 4.1) over
+    the contact times the mean shear factor.  Below :math:`iL/K = 0.05` the
+    factor is its Taylor series to the 7th power (where the closed form loses
+    digits to cancellation; the truncation is below 1e-14 of it), 0 at zero
+    slip.  The Uniform sheet of the calculation workbook computes the same
+    (:func:`trackcalc.reports.workbook.formulas.xl_shear_factor`).
+
+    Examples
+    --------
+    The integrator's example, 20 kPa under a flat 1.5 m x 0.4 m track (W_t =
+    12 kN) at 10 % slip:
+
+    >>> round(float(uniform_thrust(0.1, 12e3, 1.5, 0.4, 2.69e3, 29.9, 0.02)), 3)
+    7379.693
+    >>> float(uniform_thrust(0.0, 12e3, 1.5, 0.4, 2.69e3, 29.9, 0.02))
+    0.0
+    """
+    i = check_range("slip", slip, 0, 1)
+    W = check_range("load", load, 0, unit="N")
+    L = check_range("contact_length", contact_length, 0, lo_open=True, unit="m")
+    b = check_range("width", width, 0, lo_open=True, unit="m")
+    c_a = check_range("c_a", c_a, 0, unit="Pa")
+    tan_d = np.tan(np.radians(check_range("delta", delta, 0, 90, hi_open=True, unit="deg")))
+    K = check_range("K", K, 0, lo_open=True, unit="m")
+    x = i * L / K
+    series = x * (1 / 2 - x * (1 / 6 - x * (1 / 24 - x * (1 / 120 - x * (1 / 720 - x * (
+        1 / 5040 - x / 40320))))))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        factor = np.where(x < 0.05, series, 1.0 + np.expm1(-x) / x)
+    return (b * L * c_a + W * tan_d) * factor

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...equations.contact import shear_displacement
+from ...equations.contact import shear_displacement, stress_components
 from ...equations.geometry import tilt_angle
 from ...equations.pressure import linear_contact, trapezoid_pressure
 from ...equations.profiles import flexible_profile, rigid_profile
@@ -81,13 +81,10 @@ class Nodes:
 
 def node_forces(case: Case, nodes: Nodes, slip):
     """Per-node trackcalc values: j, tau and the force components per unit length."""
-
-    s, b = case.soil, case.track.width
     j = shear_displacement(nodes.l, nodes.xc, slip)
-    tau = shear_stress_development(case.shear_law.strength(nodes.p), j, s.K)
-    c, sn = np.cos(nodes.theta), np.sin(nodes.theta)
-    return {"j": j, "tau": tau, "fs": b * tau * c, "fv": b * (nodes.p * c + tau * sn),
-            "fr": b * nodes.p * sn}
+    tau = shear_stress_development(case.shear_law.strength(nodes.p), j, case.soil.K)
+    fs, fv, fr = stress_components(nodes.p, tau, nodes.theta, case.track.width)
+    return {"j": j, "tau": tau, "fs": fs, "fv": fv, "fr": fr}
 
 
 def _integrals(nodes: Nodes, comp, idx=None):

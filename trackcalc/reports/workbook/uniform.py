@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ...equations.contact import uniform_thrust
 from ...equations.drive import friction_drive_limit
 from ...equations.pressure import uniform_pressure
 from ...equations.resistance import track_compaction_resistance
@@ -132,7 +133,9 @@ def write_uniform(w: Writer, ws, case: Case, df):
     for j, (h, _, _) in enumerate(cols, start=1):
         w.header(ws, hrow, j, h)
     i = df["slip"].to_numpy(dtype=float)
-    Fs = df["soil_thrust_N"].to_numpy(dtype=float) / nt
+    # the closed form that the sheet's formulas evaluate (the sweep's F_s is its quadrature)
+    law = case.shear_law
+    Fs = uniform_thrust(i, Wt, tr.contact_length, tr.width, law.cohesion, law.angle, s.K)
     Ft = df["tractive_effort_N"].to_numpy(dtype=float)
     expected = {
         "B": i * tr.contact_length / s.K,
