@@ -372,7 +372,7 @@ def test_the_default_case_and_the_data_files_are_typical():
             lo, hi = parameter("soil", key).typical
             assert lo <= row[key] <= hi, (row["id"], key)
     for key, values in table_4_1().items():
-        if key != "water_content":
+        if key not in ("water_content", "friction_ratio"):  # not case keys
             lo, hi = parameter("soil", key).typical
             assert ((lo <= values) & (values <= hi)).all(), key
 

@@ -107,6 +107,20 @@ def test_table_4_1_values_and_interpolation():
     assert arr["c"].shape == (3,)
 
 
+def test_table_4_1_carries_the_ratio_of_the_coefficients_of_friction():
+    from trackcalc.iotools.terrain import friction_ratio
+
+    t = table_4_1()
+    # independent of the Coulomb-line functions it is computed with: tan(delta)/tan(phi)
+    # itself, to a few ulp (two tangents and a division)
+    direct = np.tan(np.radians(t["delta"])) / np.tan(np.radians(t["phi"]))
+    np.testing.assert_allclose(t["friction_ratio"], direct, rtol=8 * np.finfo(float).eps)
+    # the chapter's comparison: 0.84-0.95
+    np.testing.assert_allclose(t["friction_ratio"], [0.839, 0.953, 0.915], atol=5e-4)
+    assert float(friction_ratio(30.0, 30.0)) == pytest.approx(1.0, rel=1e-15)
+    assert friction_ratio([20.0, 25.0], 30.0).shape == (2,)
+
+
 @pytest.mark.parametrize("w", [10.8, 35.4, 0.25, 50.0])
 def test_table_4_1_is_not_extrapolated(w):
     with pytest.raises(InputError, match=rf"water content {w:g} % is outside the measured range "

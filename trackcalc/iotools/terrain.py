@@ -4,8 +4,9 @@
   terrains (Wong 2008, Table 2.3, and two lunar soils), one row a soil, each
   with its source; :func:`list_soils` and :func:`named_soil` read it.
 - ``table_4_1.csv``: the chapter's Table 4.1 (Yu 1996), soil shear and
-  soil–rubber friction at three water contents; :func:`table_4_1_at`
-  interpolates it inside the measured range.
+  soil–rubber friction at three water contents, with the ratio of their
+  coefficients of friction (:func:`friction_ratio`) computed once as it is
+  read; :func:`table_4_1_at` interpolates it inside the measured range.
 """
 
 from __future__ import annotations
@@ -17,11 +18,12 @@ import numpy as np
 
 from ..core.errors import InputError, check_finite
 from ..core.units import to_si
+from ..equations.soil import mohr_coulomb_shear_strength, rubber_friction_limit
 from .datafiles import data_file
 from .records import read_csv
 
 __all__ = ["TABLE_4_1_SOURCE", "terrain_values", "list_soils", "named_soil", "table_4_1",
-           "table_4_1_range", "table_4_1_at"]
+           "table_4_1_range", "table_4_1_at", "friction_ratio"]
 
 #: Where Table 4.1 comes from.
 TABLE_4_1_SOURCE = "thesis Table 4.1 (Yu 1996)"
@@ -127,12 +129,46 @@ def named_soil(soil_id: str) -> dict:
             "k_phi": t["k_phi"], "c": t["c"], "phi": t["phi"]}
 
 
+def friction_ratio(delta, phi):
+    r"""tan δ/tan φ: the coefficient of soil–rubber friction over the soil's own (Table 4.1).
+
+    Parameters
+    ----------
+    delta : array_like
+        soil–rubber friction angle [deg]
+    phi : array_like
+        angle of internal friction of the soil [deg]
+
+    Returns
+    -------
+    ndarray
+        :math:`\tan\delta/\tan\phi` [-]
+
+    Notes
+    -----
+    The ratio of the pressure terms of the two Coulomb lines at the same
+    pressure with no adhesion or cohesion:
+    :func:`~trackcalc.equations.soil.rubber_friction_limit` (eq. 4.1) over
+    :func:`~trackcalc.equations.soil.mohr_coulomb_shear_strength` (eq. 2.11),
+    the two coefficients of friction the chapter compares (0.84–0.95 in
+    Table 4.1).
+
+    Examples
+    --------
+    >>> round(float(friction_ratio(29.9, 31.1)), 3)
+    0.953
+    """
+    return rubber_friction_limit(1.0, 0.0, delta) / mohr_coulomb_shear_strength(1.0, 0.0, phi)
+
+
 @functools.lru_cache(maxsize=1)
 def _table_4_1():
     _, _, rows = _reference_rows("table-4.1")
     cols = {"water_content": ("water_content_pct", 1.0), "phi": ("phi_deg", 1.0),
             "c": ("c_kPa", 1e3), "delta": ("delta_deg", 1.0), "c_a": ("c_a_kPa", 1e3)}
-    return {k: np.array([float(r[name]) * f for r in rows]) for k, (name, f) in cols.items()}
+    table = {k: np.array([float(r[name]) * f for r in rows]) for k, (name, f) in cols.items()}
+    table["friction_ratio"] = friction_ratio(table["delta"], table["phi"])
+    return table
 
 
 def table_4_1() -> dict:
@@ -143,7 +179,8 @@ def table_4_1() -> dict:
     dict of ndarray
         ``water_content`` (dry basis) [%], ``phi`` [deg], ``c`` [Pa] (soil
         shear, steel grousers), ``delta`` [deg], ``c_a`` [Pa] (soil–rubber
-        friction)
+        friction), ``friction_ratio`` (tan δ/tan φ, :func:`friction_ratio`)
+        [-]
 
     Examples
     --------

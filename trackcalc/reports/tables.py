@@ -19,10 +19,9 @@ import numpy as np
 
 from ..core.errors import InputError
 from ..core.parameters import parameter
-from ..equations.soil import mohr_coulomb_shear_strength, rubber_friction_limit
 from ..fitting import FitResult, ShearFit, SinkageFit
 from ..iotools.records import SinkageRecords
-from ..iotools.terrain import table_4_1, table_4_1_at
+from ..iotools.terrain import friction_ratio, table_4_1, table_4_1_at
 
 __all__ = ["Column", "COLUMNS", "CLI_COLUMNS", "format_table", "format_records",
            "format_plate_fits", "format_two_plate", "format_record_fits",
@@ -439,11 +438,9 @@ def format_table_4_1(*fits, label="fitted") -> str:
 
     Notes
     -----
-    tan δ/tan φ is the ratio of the pressure terms of the two Coulomb lines,
-    :func:`~trackcalc.equations.soil.rubber_friction_limit` (eq. 4.1) over
-    :func:`~trackcalc.equations.soil.mohr_coulomb_shear_strength` (eq. 2.11)
-    at the same pressure with no adhesion or cohesion: the two coefficients
-    of friction the chapter compares (0.84–0.95 in Table 4.1).
+    tan δ/tan φ is the table's ``friction_ratio``
+    (:func:`~trackcalc.iotools.terrain.friction_ratio`): the two
+    coefficients of friction the chapter compares (0.84–0.95 in Table 4.1).
 
     Examples
     --------
@@ -454,7 +451,8 @@ def format_table_4_1(*fits, label="fitted") -> str:
     Table 4.1, 35.3 %              30.9    3.34       28.7     2.49        0.915  0.746
     """
     t = table_4_1()
-    rows = [(f"Table 4.1, {w:.1f} %", {k: t[k][i] for k in ("phi", "c", "delta", "c_a")})
+    keys = ("phi", "c", "delta", "c_a", "friction_ratio")
+    rows = [(f"Table 4.1, {w:.1f} %", {k: t[k][i] for k in keys})
             for i, w in enumerate(t["water_content"])]
     if fits:
         soil = {}
@@ -464,14 +462,13 @@ def format_table_4_1(*fits, label="fitted") -> str:
         if missing:
             raise InputError(f"format_table_4_1: the fits give no {', '.join(missing)} (pass "
                              "the steel grousers' fit and the rubber's)")
-        rows.append((label, soil))
+        rows.append((label, soil | {"friction_ratio": friction_ratio(soil["delta"], soil["phi"])}))
     lines = [f"{'':<26}{'phi deg':>9}{'c kPa':>8}{'delta deg':>11}{'c_a kPa':>9}"
              f"{'tan δ/tan φ':>13}{'c_a/c':>7}"]
     for name, s in rows:
-        friction = (rubber_friction_limit(1.0, 0.0, s["delta"])
-                    / mohr_coulomb_shear_strength(1.0, 0.0, s["phi"]))
         lines.append(f"{name:<26}{s['phi']:>9.1f}{s['c'] / 1e3:>8.2f}{s['delta']:>11.1f}"
-                     f"{s['c_a'] / 1e3:>9.2f}{float(friction):>13.3f}{s['c_a'] / s['c']:>7.3f}")
+                     f"{s['c_a'] / 1e3:>9.2f}{float(s['friction_ratio']):>13.3f}"
+                     f"{s['c_a'] / s['c']:>7.3f}")
     return "\n".join(lines)
 
 
