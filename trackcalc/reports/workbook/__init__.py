@@ -37,7 +37,8 @@ heights), :mod:`.formulas` (the text of every Excel formula, one builder
 each), :mod:`.inputs` (the Inputs and Uncertainty sheets), :mod:`.uniform`
 (the live Uniform sheet), :mod:`.nodes` (the nodes of the node sheets and
 their sums), :mod:`.node_sheets` (the Trapezoidal, Rigid and Flexible
-sheets), :mod:`.summary` (Results, Charts, Data, About) and this module
+sheets), :mod:`.node_totals` (their totals blocks), :mod:`.summary`
+(Results, Charts, Data, About) and this module
 (:func:`build_workbook`, :func:`write_workbook`).  openpyxl is imported inside
 the functions, so that importing this package (or :mod:`trackcalc`) does not
 load it.
