@@ -5,8 +5,8 @@ run``) and, with its options (columns, models, a subset of slips, decimals),
 every result table of the notebooks; :data:`COLUMNS` says how each sweep
 column is shown.  The other formatters tabulate the bevameter records and
 fits of :mod:`trackcalc.fitting` and the chapter's Table 4.1
-(:mod:`.terrain`).  Values are shown in display units (kN, kPa, mm, %,
-degrees); nothing here computes a result of the model.
+(:mod:`trackcalc.iotools.terrain`).  Values are shown in display units (kN,
+kPa, mm, %, degrees); nothing here computes a result of the model.
 """
 
 from __future__ import annotations

@@ -33,15 +33,15 @@ case file; the layout both sides agree on is
 
 The package is one module per concern: :mod:`.cells` (the writer, the
 :class:`Check` of each formula cell, number formats, validation, row
-heights), :mod:`.formulas` (the text of every Excel formula, one builder
-each), :mod:`.inputs` (the Inputs and Uncertainty sheets), :mod:`.uniform`
-(the live Uniform sheet), :mod:`.nodes` (the nodes of the node sheets and
-their sums), :mod:`.node_sheets` (the Trapezoidal, Rigid and Flexible
-sheets), :mod:`.node_totals` (their totals blocks), :mod:`.summary`
-(Results, Charts, Data, About) and this module
-(:func:`build_workbook`, :func:`write_workbook`).  openpyxl is imported inside
-the functions, so that importing this package (or :mod:`trackcalc`) does not
-load it.
+heights), :mod:`.formulas` (one builder for the text of each Excel formula
+that carries an equation), :mod:`.inputs` (the Inputs and Uncertainty
+sheets), :mod:`.uniform` (the live Uniform sheet), :mod:`.nodes` (the nodes
+of the node sheets and their sums), :mod:`.node_sheets` (the Trapezoidal,
+Rigid and Flexible sheets), :mod:`.node_totals` (their totals blocks),
+:mod:`.summary` (Results, Charts, Data, About) and this module
+(:func:`build_workbook`, :func:`write_workbook`).  openpyxl is imported
+inside the functions, so that importing this package (or :mod:`trackcalc`)
+does not load it.
 """
 
 from __future__ import annotations
