@@ -96,7 +96,6 @@ def build_workbook(case: Case, models=None, slip=None, node_slip=0.2, sinkage=No
     """
     from openpyxl import Workbook
 
-
     node_slip = check_node_slip(node_slip)
     if sinkage is not None and sinkage not in SINKAGE_MODES:
         raise CaseFileError(f"sinkage = {sinkage!r} is not one of {', '.join(SINKAGE_MODES)}")
@@ -140,9 +139,9 @@ def build_workbook(case: Case, models=None, slip=None, node_slip=0.2, sinkage=No
     sheets += ["Results", "Charts"]
     uniform_layout = None
     if "uniform" in frames:
-        ws_u = wb.create_sheet("Uniform")
+        ws_u = wb.create_sheet(SHEET_TITLES["uniform"])
         uniform_layout = write_uniform(w, ws_u, case, frames["uniform"])
-        sheets.append("Uniform")
+        sheets.append(ws_u.title)
     book = Book(wb, w.checks, w.tolerances)
     if node_slip is not None:
         for m in ("trapezoidal", "rigid", "flexible"):
