@@ -157,7 +157,7 @@ def test_write_atomic_removes_stale_temporaries(tmp_path):
 
 
 def test_write_workbook_refuses_a_read_only_workbook(tmp_path):
-    from trackcalc.iotools.workbook import write_workbook
+    from trackcalc.reports.workbook import write_workbook
 
     book = tmp_path / "book.xlsx"
     book.write_bytes(b"old")

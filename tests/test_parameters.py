@@ -312,7 +312,7 @@ def test_fit_soil_toml_units_come_from_the_registry(monkeypatch):
 def test_workbook_inputs_units_come_from_the_registry():
     pytest.importorskip("openpyxl")
     import trackcalc
-    from trackcalc.iotools.workbook import build_workbook
+    from trackcalc.reports.workbook import build_workbook
 
     book = build_workbook(trackcalc.default_case(), models=["uniform"], slip=[0.2],
                           node_slip=None)
@@ -385,7 +385,7 @@ def test_the_default_case_and_the_data_files_are_typical():
             lo, hi = parameter("soil", key).typical
             assert lo <= row[key] <= hi, (row["id"], key)
     for key, values in table_4_1().items():
-        if key != "water_content":
+        if key not in ("water_content", "friction_ratio"):  # not case keys
             lo, hi = parameter("soil", key).typical
             assert ((lo <= values) & (values <= hi)).all(), key
 

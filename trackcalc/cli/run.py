@@ -23,15 +23,15 @@ from ..analysis.uncertainty import delta_method, monte_carlo
 from ..core.errors import CaseFileError, PlausibilityWarning, TrackcalcError
 from ..core.units import parse_number
 from ..core.version import __version__
-from ..iotools import workbook  # write_workbook looked up at each call (a test replaces it)
 from ..iotools.atomic import OutputTransaction
-from ..iotools.bandsheet import bands_csv_text
 from ..iotools.casefile import default_case
 from ..iotools.load import load_case
-from ..iotools.tables import format_bands, format_table
 from ..iotools.workbook_reader import read_workbook
 from ..models.case import make_run
 from ..models.sweep import sweep
+from ..reports import workbook  # write_workbook looked up at each call (a test replaces it)
+from ..reports.bandsheet import bands_csv_text
+from ..reports.tables import format_bands, format_table
 from .common import parse_models
 from .console import is_terminal, print_warnings, say
 

@@ -19,13 +19,13 @@ from ..core.errors import CaseFileError, TrackcalcError
 from ..core.units import to_si
 from ..core.version import __version__
 from ..iotools.atomic import OutputTransaction
-from ..iotools.fieldbook import (
+from ..iotools.soiltoml import traction_case_toml, traction_fit_toml
+from ..iotools.traction import read_traction_records
+from ..reports.fieldbook import (
     write_comparison_csv,
     write_comparison_workbook,
     write_traction_workbook,
 )
-from ..iotools.soiltoml import traction_case_toml, traction_fit_toml
-from ..iotools.traction import read_traction_records
 from .common import (
     PLOT_SUFFIXES,
     add_report_targets,

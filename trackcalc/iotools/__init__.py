@@ -1,4 +1,4 @@
-"""Layer 5, input and output: everything that touches a file.
+"""Layer 5, input and output: everything that reads or writes a file, and its format.
 
 - :mod:`.datafiles`: where the shipped data files are;
 - :mod:`.atomic`: the one writer; every file trackcalc writes appears whole
@@ -9,14 +9,12 @@
 - :mod:`.records`: bevameter CSV records;
 - :mod:`.traction`: measured traction records, CSV or xlsx;
 - :mod:`.casefile`: TOML case files; :mod:`.soiltoml`: fitted ``[soil]`` tables;
-- :mod:`.workbook` and :mod:`.workbook_reader`: the Excel calculation
-  workbook, written and read back;
-- :mod:`.fieldbook`: the traction comparison and calibration workbooks;
-- :mod:`.bandsheet`: the Monte Carlo Bands sheet and CSV;
-- :mod:`.sheetlayout`: the page setup, chart and chart-grid helpers the
-  workbooks share;
-- :mod:`.load`: a case from either kind of file;
-- :mod:`.tables`: plain-text tables.
+- :mod:`.workbook_format`: the calculation workbook's file format, shared by
+  its writer and its reader; :mod:`.workbook_reader`: a calculation
+  workbook's inputs read back into a case;
+- :mod:`.load`: a case from either kind of file.
 
 Units are converted at this edge, once, with :mod:`trackcalc.core.units`.
+The documents made from results (the workbooks' writers, text tables) are
+the layer above, :mod:`trackcalc.reports`.
 """

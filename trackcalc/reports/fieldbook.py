@@ -41,12 +41,12 @@ import numpy as np
 
 from ..analysis import Comparison, TractionFit
 from ..core.errors import CaseFileError
-from ..core.parameters import display_unit as _display
+from ..core.parameters import display_unit
 from ..core.styles import CYCLE_HEX, model_hex
 from ..core.version import __version__
-from .atomic import write_atomic
-from .sheetlayout import _chart_grid, _col, _page_setup, _scatter, _series
-from .workbook import _LINE_HEIGHT, _value_format, _wrapped_lines
+from ..iotools.atomic import write_atomic
+from .sheetlayout import chart_grid, column_letter, page_setup, scatter, series
+from .workbook.cells import LINE_HEIGHT, value_format, wrapped_lines
 
 __all__ = ["write_comparison_workbook", "write_traction_workbook", "write_comparison_csv",
            "CHART_POINTS", "PRINT_RECORDS"]
@@ -128,12 +128,12 @@ class _Cells:
             self._styles[name] = c._style
 
     def number(self, value):
-        """A number shown to six significant digits (:func:`workbook._value_format`)."""
+        """A number shown to six significant digits (:func:`.workbook.cells.value_format`)."""
         if isinstance(value, (np.floating, np.integer)):
             value = value.item()
         if not isinstance(value, (int, float)) or not math.isfinite(value):
             return self(value)
-        fmt = _value_format(value)
+        fmt = value_format(value)
         if fmt not in self._styles:
             c = self._cell(self.ws, value=0)
             c.number_format = fmt
@@ -158,21 +158,21 @@ def _start(ws, widths, freeze=None):
     The print area, page setup and footer follow at the end (:func:`_finish`).
     """
     for j, wd in enumerate(widths, start=1):
-        ws.column_dimensions[_col(j)].width = wd
+        ws.column_dimensions[column_letter(j)].width = wd
     if freeze:
         ws.freeze_panes = freeze
     ws.sheet_properties.pageSetUpPr.fitToPage = True
 
 
 def _finish(ws, area, **kw):
-    _page_setup(ws, area, **kw)
+    page_setup(ws, area, **kw)
     ws.oddFooter.left.text = "trackcalc field-test report"
 
 
 def _append(ws, row, values, lines=1):
     """Append row ``row`` (its height set first: a write-only row is written at once)."""
     if lines > 1:
-        ws.row_dimensions[row].height = _LINE_HEIGHT * lines + 2
+        ws.row_dimensions[row].height = LINE_HEIGHT * lines + 2
     ws.append(values)
 
 
@@ -200,7 +200,7 @@ def _records_sheet(ws, points, variants):
     for v in variants:
         heads += [f"{v.label} [kN]", f"residual {v.label} [kN]"]
     _append(ws, 3, [cells(h, "header") for h in heads],
-            max(_wrapped_lines(h, wd, bold=True) for h, wd in zip(heads, widths, strict=True)))
+            max(wrapped_lines(h, wd, bold=True) for h, wd in zip(heads, widths, strict=True)))
     test = points["test"].astype(str).tolist()
     line = points["line"].astype(int).tolist()
     slip = points["slip"].astype(float).tolist()
@@ -209,7 +209,7 @@ def _records_sheet(ws, points, variants):
     measured = (points["measured_N"].to_numpy(dtype=float) / 1e3).tolist()
     model = [(v.comparison.points[f"{v.model}_N"].to_numpy(dtype=float) / 1e3).tolist()
              for v in variants]
-    cols = [(_col(6 + 2 * k + 1)) for k in range(len(variants))]
+    cols = [(column_letter(6 + 2 * k + 1)) for k in range(len(variants))]
     for i in range(n):
         r = i + 4
         row = [test[i], line[i], cells(slip[i], "slip"), cells(weight[i], "kn"), quantity[i],
@@ -217,7 +217,7 @@ def _records_sheet(ws, points, variants):
         for k, c in enumerate(cols):
             row += [cells(model[k][i], "kn"), cells(f"=F{r}-{c}{r}", "kn")]
         ws.append(row)
-    _finish(ws, f"A1:{_col(ncols)}{3 + printed}", title_rows="3:3")
+    _finish(ws, f"A1:{column_letter(ncols)}{3 + printed}", title_rows="3:3")
     return 4, 3 + n
 
 
@@ -274,7 +274,7 @@ def _chart_data_sheet(ws, points, variants):
     heads = ["quantity", "weight W [kN]", "line of the file", "slip i [-]", "measured [kN]"]
     heads += [f"residual {v.label} [kN]" for v in variants]
     _append(ws, 3, [cells(h, "header") for h in heads],
-            max(_wrapped_lines(h, wd, bold=True) for h, wd in zip(heads, widths, strict=True)))
+            max(wrapped_lines(h, wd, bold=True) for h, wd in zip(heads, widths, strict=True)))
     blocks, r = {}, 4
     for q in dict.fromkeys(points["quantity"]):
         idx, k, n = _chart_points(points, q)
@@ -295,7 +295,7 @@ def _chart_data_sheet(ws, points, variants):
                 r += 1
             blocks[(q, float(w))] = (first, r - 1, k, n)
     # like Records, it prints its first PRINT_RECORDS rows: the charts are the print of it
-    _finish(ws, f"A1:{_col(len(heads))}{max(min(r - 1, 3 + PRINT_RECORDS), 3)}",
+    _finish(ws, f"A1:{column_letter(len(heads))}{max(min(r - 1, 3 + PRINT_RECORDS), 3)}",
             title_rows="3:3")
     return blocks
 
@@ -340,7 +340,7 @@ def _charts_sheet(ws, ws_data, ws_curves, points, variants, blocks, curve_rows, 
         ys = [sel["measured_N"] / 1e3] + [c[f"{q}_N"] / 1e3 for c in cv]
         xs = [sel["slip"]] + [c["slip"] for c in cv]
         name = _QUANTITY_TEXT[q]
-        ch = _scatter(f"{name.rsplit(' ', 1)[0]}: measured ({_every(k, n)}), models",
+        ch = scatter(f"{name.rsplit(' ', 1)[0]}: measured ({_every(k, n)}), models",
                       f"{name} [kN]", xs, ys)
         ch.legend.position = "r"
         for j, (w, (first, last, _, _)) in enumerate(sorted(qb.items())):
@@ -353,12 +353,12 @@ def _charts_sheet(ws, ws_data, ws_curves, points, variants, blocks, curve_rows, 
                 first, last = curve_rows[(v.label, w)]
                 dash = v.dash if len(weights) == 1 else _WEIGHT_DASHES[j % len(_WEIGHT_DASHES)]
                 label = v.curve_label + (f", {w / 1e3:g} kN" if len(weights) > 1 else "")
-                ch.series.append(_series(ws_curves, curve_col[q], 3, first, last, label,
+                ch.series.append(series(ws_curves, curve_col[q], 3, first, last, label,
                                          v.colour, dash))
         charts.append(ch)
         res = [v.comparison.points.loc[sel.index, f"{v.model}_residual_N"] / 1e3
                for v in variants]
-        rch = _scatter(f"{name.rsplit(' ', 1)[0]}: residual ({_every(k, n)})",
+        rch = scatter(f"{name.rsplit(' ', 1)[0]}: residual ({_every(k, n)})",
                        "measured − model [kN]", [sel["slip"]], res)
         rch.legend.position = "r"
         rch.y_axis.crosses = "autoZero"
@@ -373,7 +373,7 @@ def _charts_sheet(ws, ws_data, ws_curves, points, variants, blocks, curve_rows, 
             rch.legend.legendEntry = [LegendEntry(idx=i, delete=True)
                                       for i in range(len(rch.series)) if i % len(qb)]
         charts.append(rch)
-    area, breaks = _chart_grid(ws, charts)
+    area, breaks = chart_grid(ws, charts)
     _finish(ws, area, row_breaks=breaks)
     return charts
 
@@ -411,13 +411,13 @@ class _Summary:
 
     def item(self, label, text, warn=False):
         text = str(text)
-        n = max(_wrapped_lines(text, self._text_width), _wrapped_lines(label, 30, bold=True))
+        n = max(wrapped_lines(text, self._text_width), wrapped_lines(label, 30, bold=True))
         self.append([self.cells(label, "boldtop"), self.cells(text, "warn" if warn else "wrap")],
                     n)
-        self.ws.merged_cells.add(self._range(f"B{self.row}:{_col(_SUMMARY_COLS)}{self.row}"))
+        self.ws.merged_cells.add(self._range(f"B{self.row}:{column_letter(_SUMMARY_COLS)}{self.row}"))
 
     def header(self, heads):
-        n = max(_wrapped_lines(h, wd, bold=True) for h, wd in zip(heads, _SUMMARY_WIDTHS,
+        n = max(wrapped_lines(h, wd, bold=True) for h, wd in zip(heads, _SUMMARY_WIDTHS,
                                                                    strict=False))
         self.append([self.cells(h, "header") for h in heads], n)
 
@@ -490,7 +490,7 @@ def _build(path, title, note, summary_rows, points, variants, what):
     s.blank()
     s.item("sheets", _SHEETS_TEXT)
     _about_rows(s)
-    _finish(ws_sum, f"A1:{_col(_SUMMARY_COLS)}{s.row}", landscape=False)
+    _finish(ws_sum, f"A1:{column_letter(_SUMMARY_COLS)}{s.row}", landscape=False)
     _records_sheet(ws_rec, points, variants)
     curve_rows = _curves_sheet(ws_curves, variants)
     blocks = _chart_data_sheet(ws_data, points, variants)
@@ -571,7 +571,7 @@ def _estimate_rows(s: _Summary, tf: TractionFit):
     for (name, est, se, lo, hi, unit), key, si_unit in zip(fit.rows(), tf.free, fit.units,
                                                            strict=True):
         table, _, k = key.rpartition(".")
-        _, scale = _display(name, si_unit)
+        _, scale = display_unit(name, si_unit)
         v0 = float(getattr(getattr(start, table), k)) / scale
         s.row_of([name, key, est, se, lo, hi, unit, v0],
                  ["top", None, "g6", "g6", "g6", "g6", None, "g6"])
