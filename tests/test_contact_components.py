@@ -26,13 +26,12 @@ from hypothesis import strategies as st
 
 from trackcalc import InputError
 from trackcalc.equations.contact import (
-    graded_nodes,
-    grading_levels,
     integrate_contact_stresses,
     shear_displacement,
     stress_components,
     uniform_thrust,
 )
+from trackcalc.equations.quadrature import graded_nodes, grading_levels
 from trackcalc.equations.soil import shear_stress_development
 
 sys.path.insert(0, __file__.rsplit("/", 1)[0])
