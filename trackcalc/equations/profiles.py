@@ -13,6 +13,12 @@ Nodes cover only the parts of the track below the undisturbed surface, so
 that where the flexible span lifts out of the soil there is neither pressure
 nor friction.
 
+The outlines (:func:`rigid_outline`, :func:`flexible_outline`) are the
+whole track of a solved state, in and out of the soil, for drawing it: the
+plate, or the path round both wheels with the span between them, built
+from the same arc (:func:`circular_arc`) as the span's nodes.  They take
+the state's angles in degrees, as :func:`trackcalc.models.sweep` gives them.
+
 Notes
 -----
 Range of validity.  The rigid track (Figure 4.3) is a flat plate of the
@@ -57,7 +63,8 @@ from .geometry import (
     tilt_angle,
 )
 
-__all__ = ["Profile", "rigid_profile", "flexible_profile", "flexible_geometry_valid"]
+__all__ = ["Profile", "rigid_profile", "flexible_profile", "flexible_geometry_valid",
+           "circular_arc", "rigid_outline", "flexible_outline"]
 
 
 @dataclass(frozen=True)
@@ -81,6 +88,58 @@ def _interval(start, length, rule, sing_start, sing_end):
     ww = length[:, None] * w
     wp = length[:, None] * (w + sing_start[:, None] * (w0 - w) + sing_end[:, None] * (w1 - w))
     return s, ww, wp
+
+
+def circular_arc(x0, z0, slope0, curvature, s):
+    r"""Points at arc lengths along a circular arc, and the slope there.
+
+    Parameters
+    ----------
+    x0, z0 : array_like
+        horizontal position and sinkage (positive downwards) of the start
+        of the arc [m]
+    slope0 : array_like
+        slope of the arc at its start, positive where it runs down towards
+        the rear (the profiles' ``theta``) [rad]
+    curvature : array_like
+        curvature 1/R, positive where the slope grows along the arc; zero
+        for a straight line [1/m]
+    s : array_like
+        arc length from the start, broadcast with the others [m]
+
+    Returns
+    -------
+    x, z, slope : ndarray
+        position [m], sinkage [m] and slope [rad] at ``s``
+
+    Notes
+    -----
+    The chord from the start to the point at arc length :math:`s` has the
+    length :math:`s\,\mathrm{sinc}(\kappa s/2)` (:math:`\mathrm{sinc}\,u =
+    \sin u / u`) and the direction of the slope half way along the arc:
+
+    .. math::
+
+        x = x_0 + s\,\mathrm{sinc}\tfrac{\kappa s}{2}\cos\left(\theta_0 +
+        \tfrac{\kappa s}{2}\right),\quad
+        z = z_0 + s\,\mathrm{sinc}\tfrac{\kappa s}{2}\sin\left(\theta_0 +
+        \tfrac{\kappa s}{2}\right),\quad \theta = \theta_0 + \kappa s
+
+    so that a straight span (:math:`\kappa = 0`, R infinite) needs no
+    special case.  The flexible track's span C–F is such an arc, of radius R
+    (eq. 4.14), its slope turning from :math:`-\alpha_{2f}` at C to
+    :math:`\alpha_{1r}` at F (eq. 4.18).
+
+    Examples
+    --------
+    >>> x, z, slope = circular_arc(0.0, 0.0, 0.0, 1.0, np.pi / 2)  # a quarter circle
+    >>> round(float(x), 12), round(float(z), 12), round(float(slope), 12)
+    (1.0, 1.0, 1.570796326795)
+    """
+    ks = curvature * s
+    sc = s * np.sinc(ks / (2.0 * np.pi))
+    mid = slope0 + 0.5 * ks
+    return x0 + sc * np.cos(mid), z0 + sc * np.sin(mid), slope0 + ks
 
 
 def rigid_profile(front_sinkage, tilt, length, rule):
@@ -252,11 +311,9 @@ def flexible_profile(front_sinkage, rear_sinkage, radius, spacing, rule, exit_ru
     for start, length, ss, se in ((np.zeros_like(zf), s1, exit_at_surface, lifted & (s1 < S2)),
                                   (s2, S2 - s2, lifted & (s2 > 0), false)):
         s, ww, wp = _interval(start, length, inner_rule, ss, se)
-        ks = kappa[:, None] * s
-        sc = s * np.sinc(ks / (2.0 * np.pi))
-        mid = -a2f[:, None] + 0.5 * ks
-        pieces.append((S1[:, None] + s, x_C[:, None] + sc * np.cos(mid),
-                       z_C[:, None] + sc * np.sin(mid), -a2f[:, None] + ks, ww, wp))
+        xs, zs, slope = circular_arc(x_C[:, None], z_C[:, None], -a2f[:, None],
+                                     kappa[:, None], s)
+        pieces.append((S1[:, None] + s, xs, zs, slope, ww, wp))
     # rear arc
     u, w3, p3 = _interval(r * (lo + a1r), r * (hi - lo), inner_rule, -a1r < -psi0r,
                           a2r >= psi0r)
@@ -273,3 +330,161 @@ def flexible_profile(front_sinkage, rear_sinkage, radius, spacing, rule, exit_ru
     }
     return Profile(l=cols[0], x=cols[1], z=cols[2], theta=cols[3], w=cols[4], wp=cols[5],
                    x_origin=-x_cf, info=info)
+
+
+def rigid_outline(length, front_sinkage, tilt, points=201):
+    r"""The rigid track's plate of a solved state, front to rear (Figure 4.3).
+
+    Parameters
+    ----------
+    length : float
+        length of the rigid contact L [m]
+    front_sinkage : array_like
+        sinkage of the front end of the plate z_f, negative if it is lifted
+        out of the soil [m]
+    tilt : array_like
+        tilt angle beta, rear lower, as ``tilt_deg`` of the sweep [deg]
+    points : int, optional
+        points along the plate [-]
+
+    Returns
+    -------
+    x, z : ndarray
+        horizontal distance from the front end [m] and sinkage [m] of the
+        points, shape ``(..., points)``
+
+    Notes
+    -----
+    A point a distance u behind the front end lies at
+
+    .. math:: x = u\cos\beta,\quad z = z_f + u\sin\beta
+
+    as the nodes of :func:`rigid_profile` do.
+
+    Examples
+    --------
+    >>> x, z = rigid_outline(1.5, 0.02, 1.0, points=3)
+    >>> x.round(6).tolist(), z.round(6).tolist()
+    ([0.0, 0.749886, 1.499772], [0.02, 0.033089, 0.046179])
+    """
+    zf = np.asarray(front_sinkage, dtype=float)[..., None]
+    beta = np.radians(np.asarray(tilt, dtype=float))[..., None]
+    u = np.linspace(0.0, float(length), int(points))
+    return u * np.cos(beta), zf + u * np.sin(beta)
+
+
+def flexible_outline(radius, spacing, front_sinkage, rear_sinkage, tilt, entry_angle_front,
+                     exit_angle_front, entry_angle_rear, exit_angle_rear):
+    r"""The flexible track's whole path round both wheels of a solved state (Figure 4.4).
+
+    Parameters
+    ----------
+    radius : float
+        wheel radius r [m]
+    spacing : float
+        distance L_w between the wheel centres [m]
+    front_sinkage, rear_sinkage : array_like
+        sinkages z_f, z_r of the wheel bottoms [m]
+    tilt : array_like
+        tilt beta of the line of centres, rear lower (eq. 4.17) [deg]
+    entry_angle_front, exit_angle_front : array_like
+        the front wheel's entry angle alpha_1f (eq. 4.13) and exit angle
+        alpha_2f [deg]
+    entry_angle_rear, exit_angle_rear : array_like
+        the rear wheel's entry angle alpha_1r (eq. 4.18) and exit angle
+        alpha_2r (eq. 4.21 or the exit rule's) [deg]
+
+    Returns
+    -------
+    dict
+        ``(x, z)`` pairs of arrays, x the horizontal distance behind the
+        front wheel centre [m], z the sinkage below the undisturbed surface
+        (negative above it) [m], the points along the last axis:
+        ``"track"`` (the closed path: round the front wheel from its top to
+        C, the span C–F, round the rear wheel to its top and straight back;
+        602 points), ``"underside"`` (A–C–F–H, the side of the track that
+        meets the soil; 361 points), ``"front_wheel"`` and ``"rear_wheel"``
+        (the centres) and ``"points"``: ``{"A", "C", "F", "H"}`` (entry
+        and exit of the front wheel, entry and exit of the rear wheel) [m]
+
+    Notes
+    -----
+    With the wheel angle :math:`\psi` from the bottom of a wheel, positive
+    towards the rear, a point of the rim of the wheel centred at
+    :math:`(x_c, z_c)` is :math:`(x_c + r\sin\psi,\ z_c + r\cos\psi)`.  The
+    centres lie a radius above the wheel bottoms:
+
+    .. math::
+
+        (x_{cf}, z_{cf}) = (0,\ z_f - r),\quad
+        (x_{cr}, z_{cr}) = (L_w\cos\beta,\ z_r - r)
+
+    A is at :math:`\psi = -\alpha_{1f}` (eq. 4.13: on the surface), C at
+    :math:`\alpha_{2f}` on the front wheel, F at :math:`-\alpha_{1r}` on the
+    rear wheel; the rear wheel leaves the contact at H, its exit angle or,
+    if it is the shallower, where its rim meets the surface (eq. 4.13 at
+    the rear sinkage):
+
+    .. math:: \psi_H = \min\left(\alpha_{2r},\ \arccos(1 - z_r/r)\right)
+
+    The span C–F is the arc of :func:`circular_arc` from C, its slope
+    turning from :math:`-\alpha_{2f}` to :math:`\alpha_{1r}` (eq. 4.18), so
+    of the arc length :math:`S = |CF| / \mathrm{sinc}\,\varphi` and the
+    curvature :math:`2\varphi/S`, :math:`\varphi = (\alpha_{2f} +
+    \alpha_{1r})/2`; its chord is parallel to the line of centres (section
+    3.13 of ``docs/model.md``).  The nodes of :func:`flexible_profile` of
+    the same state lie on the underside.  A wheel's top is at
+    :math:`\psi = \pm\pi - \beta`.  Array arguments broadcast; each
+    result then has their shape before its points.
+
+    Examples
+    --------
+    The angles of a state (eqs. 4.13, 4.17, 4.18 and the ratio rule):
+
+    >>> from trackcalc.equations.geometry import (entry_angle, exit_angle_ratio,
+    ...                                           rear_entry_angle, tilt_angle)
+    >>> r, lw, zf, zr = 0.3, 1.2, 0.013, 0.023
+    >>> a1f, beta = entry_angle(zf, r), tilt_angle(zf, zr, lw)
+    >>> a2f = exit_angle_ratio(a1f)
+    >>> a1r = rear_entry_angle(a2f, beta)
+    >>> o = flexible_outline(r, lw, zf, zr, beta, a1f, a2f, a1r, exit_angle_ratio(a1r))
+    >>> sorted(o["points"])
+    ['A', 'C', 'F', 'H']
+    >>> round(float(o["points"]["A"][1]), 12)  # the entry point is on the surface
+    0.0
+    >>> o["track"][0].shape, o["underside"][0].shape
+    ((602,), (361,))
+    """
+    r, lw = float(radius), float(spacing)
+    zf = np.asarray(front_sinkage, dtype=float)
+    zr = np.asarray(rear_sinkage, dtype=float)
+    beta, a1f, a2f, a1r, a2r = (np.radians(np.asarray(v, dtype=float)) for v in (
+        tilt, entry_angle_front, exit_angle_front, entry_angle_rear, exit_angle_rear))
+    front = (np.zeros_like(zf + beta), zf - r)
+    rear = (lw * np.cos(beta), zr - r)
+
+    def rim(centre, psi):  # psi: wheel angle from the bottom, positive rearwards
+        return centre[0] + r * np.sin(psi), centre[1] + r * np.cos(psi)
+
+    def along(centre, psi0, psi1, k):  # k points of the rim from psi0 to psi1
+        psi = np.linspace(psi0, psi1, k, axis=-1)
+        return rim((centre[0][..., None], centre[1][..., None]), psi)
+
+    C, F = rim(front, a2f), rim(rear, -a1r)
+    half = 0.5 * (a2f + a1r)  # half the turn of the span's slope, C to F
+    S = np.hypot(F[0] - C[0], F[1] - C[1]) / np.sinc(half / np.pi)
+    curvature = np.where(S > 0, 2.0 * half / np.where(S > 0, S, 1.0), 0.0)
+    s = S[..., None] * np.linspace(0.0, 1.0, 121)
+    span = circular_arc(C[0][..., None], C[1][..., None], -a2f[..., None],
+                        curvature[..., None], s)[:2]
+    psi_h = np.minimum(a2r, np.radians(entry_angle(np.maximum(zr, 0.0), r)))
+    around_front = along(front, -np.pi - beta, a2f, 241)
+    around_rear = along(rear, -a1r, np.pi - beta, 241)
+    under_front = along(front, -a1f, a2f, 121)
+    under_rear = along(rear, -a1r, psi_h, 121)
+    track = tuple(np.concatenate([f, s[..., 1:-1], b, f[..., :1]], axis=-1) for f, s, b in zip(
+        around_front, span, around_rear, strict=True))
+    under = tuple(np.concatenate([f, s[..., 1:-1], b], axis=-1) for f, s, b in zip(
+        under_front, span, under_rear, strict=True))
+    return {"track": track, "underside": under, "front_wheel": front, "rear_wheel": rear,
+            "points": {"A": rim(front, -a1f), "C": C, "F": F, "H": rim(rear, psi_h)}}
