@@ -6,7 +6,10 @@ can carry the track at all), :mod:`.results` (what a model returns),
 :mod:`.wheeled` (rigid track with tilt, flexible track on wheels: the
 :class:`~.wheeled.WheeledProblem` and its fixed- and free-tilt solves),
 :mod:`.solver` (the batched damped Newton they use), :mod:`.sweep`
-(:func:`sweep` and :func:`contact_profile` over every model).
+(:func:`sweep` and :func:`contact_profile` over every model; the ends of
+each stretch of contact, :func:`contact_ends`; :func:`contact_solution`, the
+profile, its ends and the sweep's row from one solve; :func:`track_outline`,
+the whole track of a solved state, for drawing).
 They call the equations (:mod:`trackcalc.equations`) and know nothing of
 files, workbooks or widgets.
 """
@@ -14,9 +17,18 @@ files, workbooks or widgets.
 from .case import Case, Run, Soil, Track, Vehicle
 from .flat import trapezoidal_track, uniform_track
 from .results import DIAGNOSTIC_COLUMNS, RESULT_COLUMNS
-from .sweep import MODELS, contact_profile, sweep
+from .sweep import (
+    MODELS,
+    ContactSolution,
+    contact_ends,
+    contact_profile,
+    contact_solution,
+    sweep,
+    track_outline,
+)
 from .wheeled import flexible_track, rigid_track
 
 __all__ = ["Case", "Soil", "Vehicle", "Track", "Run", "uniform_track", "trapezoidal_track",
-           "rigid_track", "flexible_track", "sweep", "contact_profile", "MODELS",
+           "rigid_track", "flexible_track", "sweep", "contact_profile", "contact_ends",
+           "contact_solution", "ContactSolution", "track_outline", "MODELS",
            "RESULT_COLUMNS", "DIAGNOSTIC_COLUMNS"]
