@@ -29,18 +29,14 @@ import numpy as np
 
 from ..core.errors import InputError, TrackcalcError
 from ..core.parameters import parameter
-from ..equations.soil import (
-    bekker_pressure,
-    mohr_coulomb_shear_strength,
-    rubber_friction_limit,
-    shear_stress_development,
-)
+from ..equations.soil import bekker_pressure, shear_stress_development
 from ..fitting import SURFACES
 from ..iotools.atomic import write_atomic
 from ..iotools.casefile import default_case, default_case_text, parse_case
 from ..iotools.soiltoml import case_text, soil_toml
 from ..iotools.workbook import EXPLORER_MARK, write_workbook
 from ..models import sweep
+from ..models.case import ShearLaw
 from .plotting import follow_lines
 from .widgets import (
     _MIME_TOML,
@@ -58,6 +54,10 @@ __all__ = ["SoilCurveExplorer"]
 #: Plate sizes b [m] and normal pressures [Pa] drawn when no records are given.
 DEFAULT_WIDTHS = (0.05, 0.1, 0.15)
 DEFAULT_PRESSURES = (10e3, 20e3, 30e3, 40e3)
+
+#: The track's shear law (``[track] shear``) of each test surface: a rubber plate
+#: slides on the soil (eq. 4.1), steel grousers shear soil on soil (eq. 2.11).
+SURFACE_SHEAR = {"rubber": "rubber", "steel": "soil"}
 
 
 def _slider_specs(surface):
@@ -147,7 +147,8 @@ class SoilCurveExplorer(_Explorer):
     -----
     A slider change recomputes the curves with :func:`trackcalc.soil.bekker_pressure`
     (eq. 2.1) and :func:`trackcalc.soil.shear_stress_development` of the
-    Coulomb limit (eqs. 2.11 or 4.1 with 2.6 or 4.2) and moves the lines with
+    Coulomb limit (:meth:`shear_law`: eqs. 2.11 or 4.1 with 2.6 or 4.2, the
+    :class:`~trackcalc.models.case.ShearLaw` a case uses) and moves the lines with
     ``set_ydata``.  A slider the user has not moved keeps its exact starting
     value (the browser's rounding to the step is not a move,
     :class:`~trackcalc.ui.widgets.ValueSlider`).  A setting those laws
@@ -257,18 +258,29 @@ class SoilCurveExplorer(_Explorer):
             if the soil laws reject the parameters.
         """
         v = self.values if values is None else values
-        c_key, a_key = SURFACES[self.surface]
         sink = {b: bekker_pressure(self.z, v["k_c"], v["k_phi"], v["n"], b) for b in self.widths}
-        limit = (rubber_friction_limit if self.surface == "rubber"
-                 else mohr_coulomb_shear_strength)
-        shear = {p: shear_stress_development(limit(p, v[c_key], v[a_key]), self.j, v["K"])
+        law = self.shear_law(v)
+        shear = {p: shear_stress_development(law.strength(p), self.j, v["K"])
                  for p in self.pressures}
         return sink, shear
+
+    def shear_law(self, values=None) -> ShearLaw:
+        """The Coulomb line of the surface at a set of parameters (default :attr:`values`).
+
+        Returns
+        -------
+        ShearLaw
+            eq. 4.1 (``c_a``, ``delta``) for the rubber plate, eq. 2.11
+            (``c``, ``phi``) for steel grousers, as a case with that
+            ``[track] shear`` would use it [-]
+        """
+        v = self.values if values is None else values
+        keys = SURFACES[self.surface]
+        return ShearLaw(SURFACE_SHEAR[self.surface], v[keys[0]], v[keys[1]], keys)
 
     def rmse(self, values=None):
         """RMSE of the curves against the records: (sinkage, shear) [Pa], NaN without records."""
         v = self.values if values is None else values
-        c_key, a_key = SURFACES[self.surface]
         out = [np.nan, np.nan]
         if self.sinkage_records is not None:
             r = self.sinkage_records
@@ -276,9 +288,7 @@ class SoilCurveExplorer(_Explorer):
             out[0] = float(np.sqrt(np.mean((r.pressure - model) ** 2)))
         if self.shear_records is not None:
             r = self.shear_records
-            limit = (rubber_friction_limit if self.surface == "rubber"
-                     else mohr_coulomb_shear_strength)
-            model = shear_stress_development(limit(r.normal_pressure, v[c_key], v[a_key]),
+            model = shear_stress_development(self.shear_law(v).strength(r.normal_pressure),
                                              r.displacement, v["K"])
             out[1] = float(np.sqrt(np.mean((r.shear_stress - model) ** 2)))
         return tuple(out)
