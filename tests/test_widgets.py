@@ -415,7 +415,7 @@ def test_panel_solver_error_is_shown_not_raised(flexible_explorer, monkeypatch):
     def failing_profile(*args, **kwargs):
         raise SolverError("flexible track: no equilibrium found at slip = 0.45")
 
-    monkeypatch.setattr("trackcalc.widgets.contact_profile", failing_profile)
+    monkeypatch.setattr("trackcalc.widgets.contact_solution", failing_profile)
     ex.sliders["c_a"].value = 3.0  # the sweep works, the panels do not: nothing changes
     assert "slip = 0.45" in ex.status.value
     assert ex.case is ex.base_case

@@ -182,7 +182,7 @@ def read_case_upload(name: str, content) -> tuple[Case, float | None]:
     return dataclasses.replace(case, origin=base), node_slip
 
 
-def node_table_html(case: Case, model: str, slip: float, sinkage=None) -> str:
+def node_table_html(case: Case, model: str, slip: float, sinkage=None, profile=None) -> str:
     """The stresses node by node along one track at one slip, as an HTML table.
 
     Parameters
@@ -195,6 +195,9 @@ def node_table_html(case: Case, model: str, slip: float, sinkage=None) -> str:
         the slip, in [0, 1] [-]
     sinkage : {"equilibrium", "chapter"}, optional
         sinkage mode of the rigid and flexible models; default the case's [-]
+    profile : pandas.DataFrame, optional
+        :func:`trackcalc.contact_profile` of the same arguments, if the
+        caller has it (saves a solve) [-]
 
     Returns
     -------
@@ -209,7 +212,7 @@ def node_table_html(case: Case, model: str, slip: float, sinkage=None) -> str:
     >>> text.count("<tr>") - 1   # the heading row, then one row per node
     64
     """
-    prof = contact_profile(case, model, slip, sinkage=sinkage)
+    prof = contact_profile(case, model, slip, sinkage=sinkage) if profile is None else profile
     head = "".join(f"<th>{html.escape(h)}</th>" for _, h, _, _ in NODE_COLUMNS)
     cols = [(prof[c].to_numpy() / scale, fmt) for c, _, scale, fmt in NODE_COLUMNS]
     rows = []
@@ -487,13 +490,17 @@ class TrackcalcApp(widgets.VBox):
         return data
 
     def refresh_node_table(self) -> None:
-        """Recompute the node table for the explorer's case."""
+        """Recompute the node table for the explorer's case (the panels' solve if it is there)."""
         model, slip = self.node_model.value, self.node_slip.value / 100.0
         if model is None:
             self.node_table.value = ""
             return
+        # the explorer's panels solved this model at this slip already: the same profile
+        shown = self.explorer.contact_solutions.get(model)
+        profile = shown.profile if shown is not None and shown.slip == slip else None
         try:
-            self.node_table.value = node_table_html(self.explorer.case, model, slip)
+            self.node_table.value = node_table_html(self.explorer.case, model, slip,
+                                                    profile=profile)
         except TrackcalcError as exc:
             self.node_table.value = _error_html(f"No node table: {exc}")
 

@@ -39,14 +39,9 @@ from ..analysis.sensitivity import result_unit
 from ..core.errors import InputError
 from ..core.parameters import parameter
 from ..core.styles import MODEL_COLOURS, MODEL_DASHES
-from ..equations.geometry import entry_angle
-from ..equations.soil import (
-    bekker_pressure,
-    mohr_coulomb_shear_strength,
-    rubber_friction_limit,
-    shear_stress_development,
-)
-from ..models import contact_profile, sweep
+from ..equations.soil import mohr_coulomb_shear_strength, rubber_friction_limit
+from ..models import contact_ends, contact_solution, track_outline
+from ..models.sweep import contact_stretches
 
 __all__ = [
     "MODEL_COLOURS",
@@ -268,45 +263,17 @@ def _colours(models) -> dict:
 # Stresses along the track
 # ---------------------------------------------------------------------------
 
-def _contact_runs(arc, weights):
-    """Index ranges ``[(start, stop), ...]`` of the nodes of each stretch of contact.
-
-    A stretch ends where the arc length jumps by more than the sum of the two
-    nodes' weights (inside a stretch consecutive Gauss nodes are about half
-    that apart): there the track is out of the soil.
-    """
-    gap = np.flatnonzero(np.diff(arc) > weights[:-1] + weights[1:])
-    cuts = np.concatenate([[0], gap + 1, [arc.size]])
-    return list(zip(cuts[:-1].tolist(), cuts[1:].tolist(), strict=True))
-
-
-def _through(values, arc, at, i, j):
-    """Straight line in arc length through nodes i, j, evaluated at arc ``at``."""
-    if arc[j] == arc[i]:
-        return values[i]
-    return values[i] + (values[j] - values[i]) * (at - arc[i]) / (arc[j] - arc[i])
-
-
-def _shear_kpa(case, pressure_kpa, displacement):
-    """Shear stress [kPa] with the case's own shear law (rubber or soil, ``[track] shear``)."""
-    limit = case.shear_law.strength(1e3 * np.asarray(pressure_kpa, dtype=float))
-    return shear_stress_development(limit, np.maximum(displacement, 0.0), case.soil.K) / 1e3
-
-
-def _flat_lines(case, prof):
+def _flat_lines(case, prof, ends):
     """Lines over the whole flat track, 0 to L, zero where it carries nothing."""
     L = case.track.contact_length
-    ln = prof["l_m"].to_numpy(dtype=float)
     xn = prof["x_m"].to_numpy(dtype=float)
-    jn = prof["shear_displacement_m"].to_numpy(dtype=float)
     pn = prof["pressure_Pa"].to_numpy(dtype=float) / 1e3
     tn = prof["shear_stress_Pa"].to_numpy(dtype=float) / 1e3
-    loaded = float(prof["weight_m"].sum())  # arc length of the loaded part
-    start, end = max(0.0, _through(xn, ln, 0.0, 0, 1)), _through(xn, ln, loaded, -1, -2)
-    p_start = max(0.0, _through(pn, ln, 0.0, 0, 1))
-    p_end = max(0.0, _through(pn, ln, loaded, -1, -2))
-    t_start = float(_shear_kpa(case, p_start, _through(jn, ln, 0.0, 0, 1)))
-    t_end = float(_shear_kpa(case, p_end, _through(jn, ln, loaded, -1, -2)))
+    e = ends.iloc[0]
+    start, end = float(e["start_x_m"]), float(e["end_x_m"])
+    p_start, p_end = float(e["start_pressure_Pa"]) / 1e3, float(e["end_pressure_Pa"]) / 1e3
+    t_start = float(e["start_shear_stress_Pa"]) / 1e3
+    t_end = float(e["end_shear_stress_Pa"]) / 1e3
     tol = 1e-9 * L
     front = p_start if start <= tol else 0.0
     rear = p_end if end >= L - tol else 0.0
@@ -317,50 +284,29 @@ def _flat_lines(case, prof):
     }
 
 
-def _wheeled_lines(case, model, prof):
+def _wheeled_lines(case, model, prof, ends):
     """Lines over the stretches of contact of the rigid or flexible track, zero between."""
-    s, tr = case.soil, case.track
-    ln = prof["l_m"].to_numpy(dtype=float)
     xn = prof["x_m"].to_numpy(dtype=float)
-    zn = prof["z_m"].to_numpy(dtype=float)
-    jn = prof["shear_displacement_m"].to_numpy(dtype=float)
-    wn = prof["weight_m"].to_numpy(dtype=float)
     pn = prof["pressure_Pa"].to_numpy(dtype=float) / 1e3
     tn = prof["shear_stress_Pa"].to_numpy(dtype=float) / 1e3
-    # the profile gives the nodes next to an end of contact at the surface, where the
-    # pressure vanishes like z^n, their own pressure weights: that marks those ends
-    wp = prof["pressure_weight_m"].to_numpy(dtype=float)
-    at_surface = np.abs(wp - wn) > 1e-12 * np.abs(wn)
+    first, stop = ends["first_node"].to_numpy(), ends["stop_node"].to_numpy()
+    xa, xb = ends["start_x_m"].to_numpy(dtype=float), ends["end_x_m"].to_numpy(dtype=float)
+    pa, pb = (ends[f"{e}_pressure_Pa"].to_numpy(dtype=float) / 1e3 for e in ("start", "end"))
+    ta, tb = (ends[f"{e}_shear_stress_Pa"].to_numpy(dtype=float) / 1e3
+              for e in ("start", "end"))
     xs, ps, ts = [], [], []
-    previous_end = 0.0
-    for k, (a, b) in enumerate(_contact_runs(ln, wn)):
-        i0, i1 = a, min(a + 1, b - 1)
-        if k == 0:
-            l_start = 0.0  # the profile's arc length counts from the first contact
-        else:  # the track re-enters the soil where its sinkage is zero
-            dz = zn[i1] - zn[i0]
-            l_start = ln[i0] - zn[i0] * (ln[i1] - ln[i0]) / dz if dz > 0 else ln[i0]
-            l_start = min(max(l_start, previous_end), ln[i0])
-        l_end = l_start + float(wn[a:b].sum())
-        previous_end = l_end
-        ends = []
-        for at, i, j in ((l_start, i0, i1), (l_end, b - 1, max(b - 2, a))):
-            x_e = _through(xn, ln, at, i, j)
-            z_e = 0.0 if at_surface[i] else max(0.0, _through(zn, ln, at, i, j))
-            p_e = float(bekker_pressure(z_e, s.k_c, s.k_phi, s.n, tr.width)) / 1e3
-            t_e = float(_shear_kpa(case, p_e, _through(jn, ln, at, i, j)))
-            ends.append((x_e, p_e, t_e))
-        (xa, pa, ta), (xb, pb, tb) = ends
-        if k == 0 and model == "rigid" and xa > 1e-12 * tr.contact_length:
-            xs, ps, ts = [[0.0]], [[0.0]], [[0.0]]  # the lifted front of the plate
-        xs.append(np.concatenate([[xa, xa], xn[a:b], [xb, xb]]))
-        ps.append(np.concatenate([[0.0, pa], pn[a:b], [pb, 0.0]]))
-        ts.append(np.concatenate([[0.0, ta], tn[a:b], [tb, 0.0]]))
+    if model == "rigid" and xa[0] > 1e-12 * case.track.contact_length:
+        xs, ps, ts = [[0.0]], [[0.0]], [[0.0]]  # the lifted front of the plate
+    for k, (a, b) in enumerate(zip(first.tolist(), stop.tolist(), strict=True)):
+        xs.append(np.concatenate([[xa[k], xa[k]], xn[a:b], [xb[k], xb[k]]]))
+        ps.append(np.concatenate([[0.0, pa[k]], pn[a:b], [pb[k], 0.0]]))
+        ts.append(np.concatenate([[0.0, ta[k]], tn[a:b], [tb[k], 0.0]]))
     return {"x": np.concatenate(xs), "pressure": np.concatenate(ps),
             "shear_stress": np.concatenate(ts)}
 
 
-def contact_line_data(case, model: str, slip: float, sinkage=None, profile=None) -> dict:
+def contact_line_data(case, model: str, slip: float, sinkage=None, profile=None,
+                      solution=None) -> dict:
     """Contact pressure and shear stress of one model at one slip, as lines along the track.
 
     Parameters
@@ -376,6 +322,9 @@ def contact_line_data(case, model: str, slip: float, sinkage=None, profile=None)
     profile : pandas.DataFrame, optional
         :func:`trackcalc.models.contact_profile` of the same arguments, if the
         caller has it already (saves a solve) [-]
+    solution : ContactSolution, optional
+        :func:`trackcalc.models.contact_solution` of the same arguments, if
+        the caller has it (its profile and ends are drawn; saves a solve) [-]
 
     Returns
     -------
@@ -393,17 +342,12 @@ def contact_line_data(case, model: str, slip: float, sinkage=None, profile=None)
     Notes
     -----
     The points are the nodes of :func:`trackcalc.models.contact_profile`,
-    each stretch of contact extended to its two ends (position, sinkage and
-    shear displacement on a straight line in arc length through the two
-    nearest nodes; the stresses at the ends from the soil laws, with zero
-    sinkage where the profile marks an end at the surface, or for the flat
-    models the pressure on the same straight line, exact there), and zero
-    stress outside the contact.  The end of a stretch lies at its start
-    plus the sum of its quadrature weights; a stretch after a gap (the
-    flexible span lifted out of the soil) starts where the sinkage is zero.
-    The flat models are drawn over the whole track, 0 to L, and their
-    number of points depends on the case only; that of the rigid and
-    flexible models may change with the state (the span lifting out).
+    each stretch of contact extended to its two ends, where the models give
+    the position and the stresses (:func:`trackcalc.models.contact_ends`),
+    and zero stress outside the contact.  The flat models are drawn over the
+    whole track, 0 to L, and their number of points depends on the case
+    only; that of the rigid and flexible models may change with the state
+    (the span lifting out).
 
     Examples
     --------
@@ -412,11 +356,16 @@ def contact_line_data(case, model: str, slip: float, sinkage=None, profile=None)
     >>> float(d["x"][-1]), round(float(d["pressure"].max()), 6)
     (1.5, 20.0)
     """
-    if profile is None:
-        profile = contact_profile(case, model, slip, sinkage=sinkage)
+    if solution is not None:
+        profile, ends = solution.profile, solution.ends
+    elif profile is not None:
+        ends = contact_ends(case, model, profile)
+    else:
+        solution = contact_solution(case, model, slip, sinkage=sinkage)
+        profile, ends = solution.profile, solution.ends
     if model in _WHEELED_MODELS:
-        return _wheeled_lines(case, model, profile)
-    return _flat_lines(case, profile)
+        return _wheeled_lines(case, model, profile, ends)
+    return _flat_lines(case, profile, ends)
 
 
 def pressure_line_data(case, model: str, slip: float, sinkage=None):
@@ -523,7 +472,8 @@ def contact_xlabel(models) -> str:
     return "Distance from the front of the track $x$ [m]"
 
 
-def plot_contact_distribution(case, models, slip, quantity="pressure", ax=None, sinkage=None):
+def plot_contact_distribution(case, models, slip, quantity="pressure", ax=None, sinkage=None,
+                              data=None):
     """Contact pressure or shear stress along the track for each model at one slip.
 
     Parameters
@@ -540,6 +490,9 @@ def plot_contact_distribution(case, models, slip, quantity="pressure", ax=None, 
         where to draw; default a new figure [-]
     sinkage : {"equilibrium", "chapter"}, optional
         sinkage mode of the rigid and flexible models [-]
+    data : dict, optional
+        ``{model: contact_line_data(case, model, slip, sinkage)}`` if the
+        caller has them (saves the solves) [-]
 
     Returns
     -------
@@ -566,7 +519,8 @@ def plot_contact_distribution(case, models, slip, quantity="pressure", ax=None, 
     colours = _colours(names)
     lines = {}
     for model in names:
-        d = contact_line_data(case, model, slip, sinkage=sinkage)
+        d = (data[model] if data is not None else
+             contact_line_data(case, model, slip, sinkage=sinkage))
         (lines[model],) = ax.plot(d["x"], d[quantity], color=colours[model], label=model)
     set_pressure_limits(ax, lines.values())
     ax.set_xlabel(contact_xlabel(names))
@@ -973,13 +927,15 @@ def track_shape_data(case, slip: float, model: str = "flexible", sinkage=None, p
 
     Notes
     -----
-    The flexible track is drawn from the solved sinkages, tilt and wheel
-    angles (eqs. 4.13, 4.17, 4.18, 4.21) of :func:`trackcalc.sweep`: wheel
-    centres at the wheel radius above their bottoms, the track round the
-    front wheel from its top to C, along the arc C–F tangent to both wheels
-    (whose chord is parallel to the line of centres, section 3.13 of
-    ``docs/model.md``), round the rear wheel to its top and straight back.
+    The track is the outline of the solved state that the models give
+    (:func:`trackcalc.models.track_outline`): for the flexible track from
+    the sinkages, tilt and wheel angles (eqs. 4.13, 4.17, 4.18, 4.21) of
+    :func:`trackcalc.sweep`, round the front wheel from its top to C, along
+    the arc C–F tangent to both wheels, round the rear wheel to its top and
+    straight back (:func:`trackcalc.equations.profiles.flexible_outline`).
     The nodes of the contact profile lie on this path (a test checks it).
+    Without ``profile`` or ``state``, one solve
+    (:func:`trackcalc.models.contact_solution`) gives both.
 
     Examples
     --------
@@ -994,53 +950,24 @@ def track_shape_data(case, slip: float, model: str = "flexible", sinkage=None, p
         raise InputError(f"model = {model!r}: the track shape is drawn for the rigid and "
                          "flexible models only")
     mode = sinkage or case.track.sinkage
-    if state is None:
-        state = sweep(case, model, [slip], sinkage=sinkage).iloc[0]
-    if profile is None:
-        profile = contact_profile(case, model, slip, sinkage=sinkage)
-    tr = case.track
-    zf, zr = float(state["front_sinkage_m"]), float(state["rear_sinkage_m"])
-    beta = np.radians(float(state["tilt_deg"]))
+    if profile is None or state is None:  # one solve gives both
+        solution = contact_solution(case, model, slip, sinkage=sinkage)
+        profile = solution.profile if profile is None else profile
+        state = solution.state if state is None else state
+    outline = track_outline(case, model, state)
     out = {"model": model, "slip": float(slip), "sinkage": mode, "state": state,
            "wheels": {}, "points": {}}
+    out["track"] = _heights(outline["track"])
+    under = _heights(outline["underside"])
     if model == "flexible":
-        r, lw = tr.wheel_radius, tr.wheel_spacing
-        a1f, a2f, a1r, a2r = (np.radians(float(state[f"{k}_deg"])) for k in (
-            "entry_angle_front", "exit_angle_front", "entry_angle_rear", "exit_angle_rear"))
-        front = (0.0, r - zf)
-        rear = (lw * np.cos(beta), r - zr)
-
-        def rim(centre, psi):  # psi: wheel angle from the bottom, positive rearwards
-            psi = np.asarray(psi, dtype=float)
-            return centre[0] + r * np.sin(psi), centre[1] - r * np.cos(psi)
-
-        C, F = rim(front, a2f), rim(rear, -a1r)
-        half = 0.5 * (a2f + a1r)  # half the turn of the span's slope, C to F
-        t = np.linspace(0.0, 1.0, 121)
-        chord = np.hypot(F[0] - C[0], F[1] - C[1]) * t * np.sinc(half * t / np.pi) / np.sinc(
-            half / np.pi)
-        slope = -a2f + half * t  # direction of the chord from C, slope convention
-        span = (C[0] + chord * np.cos(slope), C[1] - chord * np.sin(slope))
-        # the rear wheel leaves the contact at its exit angle or, if it is the
-        # shallower, where its rim meets the surface (eq. 4.13 at the rear sinkage)
-        psi_h = min(a2r, float(np.radians(entry_angle(max(zr, 0.0), r))))
-        around_front = rim(front, np.linspace(-np.pi - beta, a2f, 241))
-        around_rear = rim(rear, np.linspace(-a1r, np.pi - beta, 241))
-        out["track"] = tuple(np.concatenate([f[:], s[1:-1], b[:], f[:1]]) for f, s, b in zip(
-            around_front, span, around_rear, strict=True))
-        under_front = rim(front, np.linspace(-a1f, a2f, 121))
-        under_rear = rim(rear, np.linspace(-a1r, psi_h, 121))
-        under = tuple(np.concatenate([f, s[1:-1], b]) for f, s, b in zip(
-            under_front, span, under_rear, strict=True))
-        out["wheels"] = {"front": front, "rear": rear}
+        r = case.track.wheel_radius
+        out["wheels"] = {name: _heights(outline[f"{name}_wheel"], float)
+                         for name in ("front", "rear")}
         out["radius"] = r
-        out["points"] = {"A": rim(front, -a1f), "C": C, "F": F, "H": rim(rear, psi_h)}
-        xlim = (-1.35 * r, rear[0] + 1.35 * r)
+        out["points"] = {k: _heights(p) for k, p in outline["points"].items()}
+        xlim = (-1.35 * r, out["wheels"]["rear"][0] + 1.35 * r)
     else:
-        L = tr.contact_length
-        u = np.linspace(0.0, L, 201)
-        under = (u * np.cos(beta), -zf - u * np.sin(beta))
-        out["track"] = under
+        L = case.track.contact_length
         out["radius"] = None
         xlim = (-0.12 * L, 1.12 * L)
     exit_depth = -float(under[1][-1])
@@ -1051,14 +978,18 @@ def track_shape_data(case, slip: float, model: str = "flexible", sinkage=None, p
     # the profile nodes, a NaN between stretches of contact
     xn = profile["x_m"].to_numpy(dtype=float)
     yn = -profile["z_m"].to_numpy(dtype=float)
-    runs = _contact_runs(profile["l_m"].to_numpy(dtype=float),
-                         profile["weight_m"].to_numpy(dtype=float))
-    cut = [b for _, b in runs[:-1]]
+    cut = [b for _, b in contact_stretches(profile)[:-1]]
     out["contact"] = (np.insert(xn, cut, np.nan), np.insert(yn, cut, np.nan))
     out["xlim"] = xlim
     out["depth"] = float(max(np.max(-under[1]), exit_depth, 0.0))
     out["lift"] = float(max(np.max(under[1]), 0.0))
     return out
+
+
+def _heights(xz, kind=None):
+    """An ``(x, sinkage)`` pair of the models as ``(x, height)``, the height up from the surface."""
+    x, z = xz
+    return (kind(x), kind(-z)) if kind is not None else (x, -z)
 
 
 def _holds(held, wanted, data) -> bool:

@@ -48,7 +48,7 @@ from matplotlib.figure import Figure
 from ..core.errors import InputError, TrackcalcError
 from ..core.parameters import EXIT_RULES, SINKAGE_MODES, parameter
 from ..iotools.workbook import EXPLORER_MARK, write_workbook
-from ..models import contact_profile, sweep
+from ..models import contact_solution, sweep
 from .plotting import (
     FastRedraw,
     contact_line_data,
@@ -935,6 +935,10 @@ class ModelExplorer(_Explorer):
         without them); their axes are :attr:`pressure_ax`, :attr:`shear_ax`
     shape_artists : TrackShapeArtists or None
         the artists of the shape panel (:func:`trackcalc.plotting.draw_track_shape`)
+    contact_solutions : dict
+        ``{model: ContactSolution}``: what the panels show, the solve of each
+        model at :attr:`pressure_slip` for :attr:`case`
+        (:func:`trackcalc.models.contact_solution`; empty without panels)
     views : dict
         ``{"performance": widget, "panels": widget}``: the ipympl canvases,
         or PNG images without ipympl
@@ -1316,6 +1320,7 @@ class ModelExplorer(_Explorer):
         self.pressure_lines, self.shear_lines = {}, {}
         self.shape_artists = None
         self.panel_figure = None
+        self.contact_solutions = {}
         if self.panels:
             moving["panels"] = self._build_panel_figure()
         for name, fig in self.live_figures.items():
@@ -1353,13 +1358,14 @@ class ModelExplorer(_Explorer):
             outer = fig.add_gridspec(1, 1, **box)
             shape_spec = stress_spec = outer[0]
         moving = []
+        panels = self._panel_data(self.case, self.results)
+        self.contact_solutions = panels["solutions"]
         if shape:
             sub = shape_spec.subgridspec(2, 1, height_ratios=(h_true, h_ex),
                                          hspace=0.3 / (0.5 * (h_true + h_ex)))
             ax_true = fig.add_subplot(sub[0])
             ax_ex = fig.add_subplot(sub[1], sharex=ax_true)
-            data = track_shape_data(self.case, slip, model=self.shape_model)
-            self.shape_artists = draw_track_shape(data, (ax_true, ax_ex))
+            self.shape_artists = draw_track_shape(panels["shape"], (ax_true, ax_ex))
             ax_true.title.set_fontsize(_PANEL_TITLE_SIZE)
             if side:  # no room in the views: one row of legend under the figure
                 ax_true.get_legend().remove()
@@ -1371,7 +1377,8 @@ class ModelExplorer(_Explorer):
             for k, name in enumerate(stress):
                 ax = fig.add_subplot(sub[k])
                 _, _, lines = plot_contact_distribution(self.case, self.models, slip,
-                                                        _PANEL_QUANTITY[name], ax=ax)
+                                                        _PANEL_QUANTITY[name], ax=ax,
+                                                        data=panels["lines"])
                 legend = ax.get_legend()
                 if legend is not None:  # where the lines seldom go (they are drawn over it):
                     # between the flexible track's wheels, else where the pressure is low
@@ -1413,14 +1420,15 @@ class ModelExplorer(_Explorer):
         cost as much as the whole sweep of a wheeled model).
         """
         slip = self.pressure_slip
-        out = {}
         lines_needed = any(p in _PANEL_QUANTITY for p in self.panels)
         names = list(self.models) if lines_needed else []
         if "shape" in self.panels and self.shape_model not in names:
             names.append(self.shape_model)
-        profiles = {m: contact_profile(case, m, slip) for m in names}
+        # one solve per model: the profile, the ends of its stretches and the state
+        solutions = {m: contact_solution(case, m, slip) for m in names}
+        out = {"solutions": solutions}
         if lines_needed:
-            out["lines"] = {m: contact_line_data(case, m, slip, profile=profiles[m])
+            out["lines"] = {m: contact_line_data(case, m, slip, solution=solutions[m])
                             for m in self.models}
         if "shape" in self.panels:
             state = None
@@ -1429,13 +1437,15 @@ class ModelExplorer(_Explorer):
                                & np.isclose(results["slip"], slip, rtol=0.0, atol=1e-12)]
                 state = rows.iloc[0] if len(rows) else None
             if state is None:
-                state = sweep(case, self.shape_model, [slip]).iloc[0]
+                state = solutions[self.shape_model].state
             out["shape"] = track_shape_data(case, slip, model=self.shape_model,
-                                            profile=profiles[self.shape_model], state=state)
+                                            profile=solutions[self.shape_model].profile,
+                                            state=state)
         return out
 
     def _set_panels(self, panels) -> None:
         slip = self.pressure_slip
+        self.contact_solutions = panels["solutions"]
         for panel, ax, lines in (("pressure", self.pressure_ax, self.pressure_lines),
                                  ("shear", self.shear_ax, self.shear_lines)):
             if ax is None:
