@@ -486,7 +486,7 @@ def test_plot_track_shape_options(case):
                                              (4.99, 2.0), (7.0, 5.0), (12.0, 10.0),
                                              (260.0, 200.0), (np.inf, 1.0)])
 def test_nice_exaggeration(value, expected):
-    assert trackcalc.plotting._nice_at_most(value) == expected
+    assert trackcalc.ui.plotting.shape._nice_at_most(value) == expected
 
 
 @pytest.mark.parametrize("view, factor", [("true", 1.0), ("exaggerated", None)])

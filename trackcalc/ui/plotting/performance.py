@@ -1,0 +1,133 @@
+"""The performance against slip, in four panels (the curves of sections 4.5–4.8).
+
+Tractive effort, motion resistance, drawbar pull and efficiency of a sweep.
+"""
+
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from .style import SLIP_LABEL, legend_title, model_colours
+
+__all__ = ["PERFORMANCE_QUANTITIES", "performance_data", "plot_performance"]
+
+
+#: The four panels of :func:`plot_performance`, in order: sweep column ->
+#: (axis label, display unit, factor from SI to the display unit).
+PERFORMANCE_QUANTITIES = {
+    "tractive_effort_N": ("Tractive effort $F_t$", "kN", 1e-3),
+    "motion_resistance_N": ("Motion resistance $R_e + R_i$", "kN", 1e-3),
+    "drawbar_pull_N": ("Drawbar pull $F_h$", "kN", 1e-3),
+    "tractive_efficiency": (r"Tractive efficiency $\eta$", "%", 1e2),
+}
+
+
+def performance_data(df, model: str, quantity: str):
+    """Slip and one quantity of one model of a sweep, in the plotted units.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        result of :func:`trackcalc.sweep` [-]
+    model : str
+        a model name present in ``df["model"]`` [-]
+    quantity : str
+        a key of :data:`PERFORMANCE_QUANTITIES` [-]
+
+    Returns
+    -------
+    slip, value : ndarray
+        slip [%] and the quantity in its display unit [kN or %]
+
+    Raises
+    ------
+    KeyError
+        if the model is not in ``df`` or the quantity is not a panel.
+
+    Examples
+    --------
+    >>> import trackcalc
+    >>> df = trackcalc.sweep(trackcalc.default_case(), "uniform", [0.0, 0.2])
+    >>> x, y = performance_data(df, "uniform", "drawbar_pull_N")
+    >>> x.tolist(), y.round(3).tolist()
+    ([0.0, 20.0], [-0.019, 15.122])
+    """
+    _, _, factor = PERFORMANCE_QUANTITIES[quantity]
+    rows = df[df["model"] == model]
+    if rows.empty:
+        raise KeyError(f"model {model!r} is not in the sweep (models: "
+                       f"{', '.join(map(str, df['model'].unique()))})")
+    return (rows["slip"].to_numpy(dtype=float) * 100.0,
+            rows[quantity].to_numpy(dtype=float) * factor)
+
+
+def plot_performance(df, axes=None):
+    """Tractive effort, motion resistance, drawbar pull and efficiency against slip.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        result of :func:`trackcalc.sweep` with one or more models [-]
+    axes : array_like of 4 matplotlib.axes.Axes, optional
+        where to draw, in the order of :data:`PERFORMANCE_QUANTITIES` (a 2x2
+        array reads row by row); default a new 2x2 figure [-]
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+        the figure of the axes [-]
+    axes : ndarray of Axes, shape (2, 2)
+        the four panels [-]
+    lines : dict
+        ``{(model, quantity): Line2D}``, quantity a key of
+        :data:`PERFORMANCE_QUANTITIES`; x is slip [%], y the quantity in kN
+        (forces) or % (efficiency) [-]
+
+    Raises
+    ------
+    ValueError
+        if ``axes`` does not hold four axes.
+
+    Notes
+    -----
+    Each model keeps its colour of :data:`MODEL_COLOURS`; any other label in
+    ``df["model"]`` (such as ``"rigid (chapter)"`` for a renamed sweep) takes
+    the next colour of the cycle.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import trackcalc
+    >>> df = trackcalc.sweep(trackcalc.default_case(), ["uniform", "trapezoidal"])
+    >>> fig, axes, lines = plot_performance(df)
+    >>> sorted(lines)[0]
+    ('trapezoidal', 'drawbar_pull_N')
+    >>> plt.close(fig)
+    """
+    if axes is None:
+        fig, axes = plt.subplots(2, 2, figsize=(9.0, 6.5), sharex=True, layout="constrained")
+    axes = np.asarray(axes, dtype=object)
+    if axes.size != len(PERFORMANCE_QUANTITIES):
+        raise ValueError(f"axes must hold {len(PERFORMANCE_QUANTITIES)} Axes, got {axes.size}")
+    axes = axes.reshape(2, 2)
+    fig = axes.flat[0].figure
+    models = list(dict.fromkeys(df["model"]))
+    colours = model_colours(models)
+    lines = {}
+    for ax, (quantity, (label, unit, _)) in zip(axes.flat, PERFORMANCE_QUANTITIES.items(),
+                                                 strict=True):
+        for model in models:
+            x, y = performance_data(df, model, quantity)
+            (lines[model, quantity],) = ax.plot(x, y, color=colours[model], label=model)
+        ax.set_ylabel(f"{label} [{unit}]")
+        ax.grid(True, alpha=0.3)
+    for top, bottom in zip(axes[0], axes[1], strict=True):
+        bottom.set_xlabel(SLIP_LABEL)
+        if top.get_shared_x_axes().joined(top, bottom):  # label the bottom row only
+            top.tick_params(labelbottom=False)
+        else:
+            top.set_xlabel(SLIP_LABEL)
+    axes.flat[0].legend(title=legend_title(models))
+    return fig, axes, lines
