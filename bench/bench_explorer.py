@@ -26,6 +26,7 @@ are printed, in ms.
 from __future__ import annotations
 
 import argparse
+import importlib
 import statistics
 import sys
 import time
@@ -82,13 +83,22 @@ def draw(explorer) -> float:
     return time.perf_counter() - t0
 
 
+def figure_module():
+    """The module of the explorers' live figures: trackcalc.ui.canvas, or (before it) the
+    module of ModelExplorer."""
+    try:
+        return importlib.import_module("trackcalc.ui.canvas")
+    except ImportError:
+        return sys.modules[ModelExplorer.__module__]
+
+
 def bench(name: str, steps: int, slider: str = "k_c") -> dict:
-    widgets_module = sys.modules[ModelExplorer.__module__]
-    if hasattr(widgets_module, "_use_live_canvas"):  # ipympl canvases outside a kernel too
-        widgets_module._use_live_canvas = lambda: True
+    module = figure_module()
+    if hasattr(module, "_use_live_canvas"):  # ipympl canvases outside a kernel too
+        module._use_live_canvas = lambda: True
     ex = ModelExplorer(trackcalc.default_case(), **NOTEBOOKS[name])
     drawing = []
-    fig_class = getattr(widgets_module, "_LiveFigure", None)
+    fig_class = getattr(module, "LiveFigure", getattr(module, "_LiveFigure", None))
     if fig_class is not None:  # time the drawing inside the update
         original = fig_class.redraw
 

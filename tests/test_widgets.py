@@ -13,7 +13,10 @@ import pytest
 
 import trackcalc
 from trackcalc.core.errors import SolverError
-from trackcalc.ui import widgets as ui_widgets
+from trackcalc.ui import canvas as ui_canvas
+from trackcalc.ui import explorer as ui_explorer
+from trackcalc.ui.controls import _decimals
+from trackcalc.ui.explorer import STATIC_NOTE
 from trackcalc.ui.plotting import (
     PERFORMANCE_QUANTITIES,
     contact_line_data,
@@ -24,10 +27,8 @@ from trackcalc.ui.soil_widgets import SoilCurveExplorer
 from trackcalc.ui.widgets import (
     DEFAULT_SLIP_POINTS,
     SLIDERS,
-    STATIC_NOTE,
     ModelExplorer,
     ValueSlider,
-    _decimals,
 )
 
 matplotlib.use("Agg")  # no display; set here because the lead owns conftest.py
@@ -712,18 +713,18 @@ def test_running_the_cell_again_closes_the_old_explorer(monkeypatch):
     def make(name="cell"):
         return ModelExplorer(trackcalc.default_case(), "uniform", slip=SLIPS, export_name=name)
 
-    monkeypatch.setattr(ui_widgets, "_execution", lambda: ("cell-a", 1))
+    monkeypatch.setattr(ui_explorer, "_execution", lambda: ("cell-a", 1))
     first, twin = make(), make()  # two in one run of a cell: both stay
-    monkeypatch.setattr(ui_widgets, "_execution", lambda: ("cell-a", 2))
+    monkeypatch.setattr(ui_explorer, "_execution", lambda: ("cell-a", 2))
     second, other = make(), make("else")  # the cell again: the old ones go
-    monkeypatch.setattr(ui_widgets, "_execution", lambda: ("cell-b", 3))
+    monkeypatch.setattr(ui_explorer, "_execution", lambda: ("cell-b", 3))
     elsewhere = make()  # another cell with the same name: both stay
     try:
         assert twin.widget.comm is None and twin.views["performance"].comm is None
         assert first.widget.comm is None
         assert second.widget.comm is not None and other.widget.comm is not None
         assert elsewhere.widget.comm is not None
-        monkeypatch.setattr(ui_widgets, "_execution", lambda: ("", None))
+        monkeypatch.setattr(ui_explorer, "_execution", lambda: ("", None))
         alone = make()  # plain Python: nothing is closed
         assert second.widget.comm is not None
         alone.close()
@@ -762,8 +763,8 @@ def test_labels_are_wide_enough_for_their_units(flexible_explorer):
 
 
 def test_without_ipympl_one_line_says_what_to_install(monkeypatch, capsys):
-    monkeypatch.setattr(ui_widgets, "live_canvas_available", lambda: False)
-    assert ui_widgets.use_interactive_backend() is False
+    monkeypatch.setattr(ui_canvas, "live_canvas_available", lambda: False)
+    assert ui_canvas.use_interactive_backend() is False
     out = capsys.readouterr().out
     assert out.count("\n") == 1 and "pip install ipympl" in out
 

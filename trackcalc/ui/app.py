@@ -52,7 +52,8 @@ from ..iotools.load import load_case
 from ..iotools.workbook import build_workbook
 from ..iotools.workbook_reader import read_workbook
 from ..models import Case, contact_profile
-from .widgets import ModelExplorer, _button
+from .controls import MIME_XLSX, button
+from .widgets import ModelExplorer
 
 __all__ = ["ENV_CASE", "NOTEBOOK", "INSTALL_HINT", "DEFAULT_PORT", "MODEL_LABELS",
            "TrackcalcApp", "build_app", "read_case_upload", "node_table_html",
@@ -82,7 +83,8 @@ MODEL_LABELS = {
     "flexible": "flexible track (wheels)",
 }
 
-XLSX_MIME = "application/vnd.openxmlformats-officedocument.spreadsheetml.sheet"
+#: The media type of the workbook download (the explorers' own).
+XLSX_MIME = MIME_XLSX
 
 #: Columns of the node table: ``(column of contact_profile, heading, scale, format)``.
 NODE_COLUMNS = (
@@ -360,7 +362,7 @@ class TrackcalcApp(widgets.VBox):
                                    layout=widgets.Layout(width="auto", margin="0 1.5em 0 0"))
             box.add_class(f"trackcalc-model-{m}")
             self.model_boxes[m] = box
-        self.export_button = _button(
+        self.export_button = button(
             "Export to Excel", "trackcalc-app-export",
             "The calculation workbook of the case and models on screen", icon="file-excel-o",
             width="14em", button_style="success")

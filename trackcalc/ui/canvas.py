@@ -1,16 +1,32 @@
-"""The redraw that keeps the explorers' figures fast.
+"""The live figures of the explorers and the redraw that keeps them fast.
 
-:class:`FastRedraw` blits the moving artists while the rest of the figure
-stays, and :func:`held_range` and :func:`follow_lines` keep an axis' limits
-while they still suit the data, so that a small change redraws no axis.  The
-plots (:mod:`trackcalc.ui.plotting`) use these helpers too.
+A figure of an explorer (:class:`LiveFigure`) is an ipympl canvas in a kernel with
+ipympl installed, else a PNG image (:func:`live_canvas_available`,
+:func:`use_interactive_backend` for pyplot's own figures); never a pyplot figure, so no
+other cell shows it.  :class:`FastRedraw` blits the moving artists while the rest of
+the figure stays, and :func:`held_range` and :func:`follow_lines` keep an axis' limits
+while they still suit the data, so that a small change redraws no axis.  The plots
+(:mod:`trackcalc.ui.plotting`) use these helpers too; ipywidgets is loaded only when a
+live figure is made.
 """
 
 from __future__ import annotations
 
-import numpy as np
+import base64
+import io
 
-__all__ = ["held_range", "follow_lines", "FastRedraw"]
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+__all__ = ["held_range", "follow_lines", "FastRedraw", "live_canvas_available",
+           "use_interactive_backend", "in_kernel", "LiveFigure", "NO_IPYMPL_NOTE"]
+
+
+#: The one line said when ipympl is missing.
+NO_IPYMPL_NOTE = ("The plots are images redrawn on each change; for live figures install "
+                  "ipympl (python -m pip install ipympl) and restart the kernel.")
 
 
 def held_range(shown, wanted, data, fill=0.7) -> tuple:
@@ -192,3 +208,143 @@ class FastRedraw:
         self._draw_artists()
         self._key = self.background_key()
         self.counts["full"] += 1
+
+
+# ---------------------------------------------------------------------------
+# Figures: a live ipympl canvas, or a PNG image
+# ---------------------------------------------------------------------------
+
+def live_canvas_available() -> bool:
+    """Whether ipympl is installed, so the explorers show live canvases [-]."""
+    try:
+        import ipympl.backend_nbagg  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def use_interactive_backend() -> bool:
+    """Make pyplot's figures live ipympl canvases in a notebook; return whether it could.
+
+    The explorers do not need this (they make their own canvases).  For
+    pyplot figures of one's own: with ipympl installed this is
+    ``%matplotlib widget``; without it, one line says what to install and
+    pyplot stays as it is (the notebook's ``%matplotlib inline`` images).
+
+    Returns
+    -------
+    bool
+        True if pyplot now draws on ipympl canvases [-]
+    """
+    if not live_canvas_available():
+        print(NO_IPYMPL_NOTE)
+        return False
+    try:
+        from IPython import get_ipython
+    except ImportError:  # pragma: no cover - ipywidgets depends on IPython
+        get_ipython = None
+    shell = get_ipython() if get_ipython else None
+    if shell is not None and getattr(shell, "kernel", None) is not None:
+        shell.run_line_magic("matplotlib", "widget")
+    else:
+        plt.switch_backend("module://ipympl.backend_nbagg")
+    return True
+
+
+def in_kernel() -> bool:
+    """Whether this runs in a Jupyter kernel (a notebook, Voilà), not plain Python."""
+    try:
+        from IPython import get_ipython
+    except ImportError:  # pragma: no cover - ipywidgets depends on IPython
+        return False
+    return getattr(get_ipython(), "kernel", None) is not None
+
+
+def _use_live_canvas() -> bool:
+    """ipympl canvases in a kernel with ipympl; PNG images elsewhere (plain Python, tests)."""
+    return in_kernel() and live_canvas_available()
+
+
+class LiveFigure:
+    """One figure of an explorer: its canvas, the widget that shows it, its fast redraw.
+
+    The figure is not a pyplot figure (pyplot would show it again in any
+    cell that calls ``plt.show()``): in a kernel with ipympl installed it
+    gets an ipympl canvas and manager, else an Agg canvas shown as a PNG
+    image.
+    """
+
+    def __init__(self, figsize, name: str):
+        self.name = name
+        self.figure = Figure(figsize=figsize)
+        self.fast = None
+        if _use_live_canvas():
+            from ipympl.backend_nbagg import Canvas, FigureManager
+
+            canvas = Canvas(self.figure)
+            FigureManager(canvas, 0)
+            canvas.header_visible = False
+            canvas.footer_visible = False
+            canvas.resizable = False
+            canvas.toolbar_position = "right"
+            self.view, self._image = canvas, None
+        else:
+            import ipywidgets  # here: the plots use this module without widgets
+
+            FigureCanvasAgg(self.figure)
+            self._image = ipywidgets.Image(format="png")
+            self.view = self._image
+        self.view.add_class("trackcalc-figure")
+        self.view.add_class(f"trackcalc-figure-{name}")
+
+    @property
+    def live(self) -> bool:
+        """True on an ipympl canvas [-]."""
+        return self._image is None
+
+    def start(self, artists) -> None:
+        """Mark the moving artists and draw the first frame."""
+        self.fast = FastRedraw(self.figure, artists)
+        if self.live:
+            self.view.syncing_data_url = False  # no bare-base64 frame for the browser
+        self.redraw()
+        if self.live:
+            # what ipympl's own display (Canvas._repr_mimebundle_) sets and a canvas inside
+            # a box never gets: its size and a first image as a data URL (ipympl's frames
+            # before the browser is there store bare base64, which the browser cannot show)
+            canvas = self.view
+            ratio = getattr(canvas, "device_pixel_ratio", 1.0) or 1.0
+            w, h = canvas.get_width_height(physical=True)
+            canvas.syncing_data_url = True
+            canvas._size = (w / ratio, h / ratio)
+            canvas._data_url = "data:image/png;base64," + base64.b64encode(
+                self.png()).decode("ascii")
+            canvas.syncing_data_url = False
+
+    def redraw(self) -> str:
+        """Show the moved artists (``"blit"``) or everything (``"full"``)."""
+        how = self.fast.redraw()
+        if self._image is not None:
+            self._image.value = self.png()
+        return how
+
+    def png(self) -> bytes:
+        """The canvas as drawn, as PNG bytes."""
+        from PIL import Image
+
+        pixels = np.asarray(self.figure.canvas.buffer_rgba())
+        with io.BytesIO() as out:
+            Image.fromarray(pixels).save(out, format="png")
+            return out.getvalue()
+
+    def picture(self, dpi=72) -> bytes:
+        """The whole figure at a low resolution, as PNG bytes (for the static picture)."""
+        with io.BytesIO() as out:
+            self.figure.savefig(out, format="png", dpi=dpi)
+            return out.getvalue()
+
+    def close(self) -> None:
+        if self.live:
+            self.view.close()
+        else:
+            self._image.close()

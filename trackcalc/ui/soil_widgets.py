@@ -12,7 +12,8 @@ equation of its own.
 Setting ``explorer.sliders["n"].value`` in plain Python runs the same
 handler a browser would, so the logic is tested with pytest.  The sliders,
 the figure, the export and the registry of live explorers are those of
-:mod:`trackcalc.ui.widgets`.  Not imported by ``import trackcalc``.
+:mod:`trackcalc.ui.controls`, :mod:`trackcalc.ui.canvas` and
+:mod:`trackcalc.ui.explorer`.  Not imported by ``import trackcalc``.
 """
 
 from __future__ import annotations
@@ -37,17 +38,9 @@ from ..iotools.soiltoml import case_text, soil_toml
 from ..iotools.workbook import EXPLORER_MARK, write_workbook
 from ..models import sweep
 from ..models.case import ShearLaw
-from .plotting import follow_lines
-from .widgets import (
-    _MIME_TOML,
-    _MIME_XLSX,
-    ValueSlider,
-    _button,
-    _Explorer,
-    _label_width,
-    _LiveFigure,
-    to_si,
-)
+from .canvas import LiveFigure, follow_lines
+from .controls import MIME_TOML, MIME_XLSX, ValueSlider, button, label_width, to_si
+from .explorer import Explorer
 
 __all__ = ["SoilCurveExplorer"]
 
@@ -96,7 +89,7 @@ def _slider_specs(surface):
     return tuple(out)
 
 
-class SoilCurveExplorer(_Explorer):
+class SoilCurveExplorer(Explorer):
     """Sliders on k_c, k_phi, n and on c_a, delta, K; the soil curves follow.
 
     Parameters
@@ -197,7 +190,7 @@ class SoilCurveExplorer(_Explorer):
         self.j = np.linspace(0.0, 1.05 * j_max, 121)
         self.start_values = {s[0]: float(soil[s[0]]) for s in self.specs}
         self.values = dict(self.start_values)
-        width = _label_width([f"{label} [{unit}]" for _k, label, unit, *_ in self.specs])
+        width = label_width([f"{label} [{unit}]" for _k, label, unit, *_ in self.specs])
         self.controls = {}
         for key, label, unit, to_si_scale, step, fmt, lo, hi in self.specs:
             v = self.values[key] / to_si_scale
@@ -210,18 +203,18 @@ class SoilCurveExplorer(_Explorer):
             slider.continuous_update = continuous_update
         self.status = widgets.HTML()
         self.status.add_class("trackcalc-status")
-        self.reset_button = _button("Reset", "trackcalc-reset",
+        self.reset_button = button("Reset", "trackcalc-reset",
                                     "Set every slider back to its start")
         self.export_path = widgets.Text(
             value=export_name, description="export as",
             tooltip="File name (or path) without suffix; an existing file is never replaced",
             style={"description_width": "5.5em"}, layout=widgets.Layout(width="24em"))
         self.export_path.add_class("trackcalc-export-name")
-        self.export_toml_button = _button(
+        self.export_toml_button = button(
             "Export case file (TOML)", "trackcalc-export-toml",
             "Write a case file with this soil (the case's vehicle, track and run)",
             icon="file-text-o")
-        self.export_button = _button(
+        self.export_button = button(
             "Export to Excel", "trackcalc-export",
             "Write the calculation workbook of the case with this soil", icon="file-excel-o")
         self._start_machinery(export_name)
@@ -380,7 +373,7 @@ class SoilCurveExplorer(_Explorer):
         except (TrackcalcError, OSError) as exc:
             self._export_failed(exc)
             return None
-        self._exported(out, _MIME_TOML, "the case file")
+        self._exported(out, MIME_TOML, "the case file")
         return out
 
     def export(self, path=None):
@@ -398,7 +391,7 @@ class SoilCurveExplorer(_Explorer):
         except (TrackcalcError, OSError) as exc:
             self._export_failed(exc)
             return None
-        self._exported(out, _MIME_XLSX, "the workbook")
+        self._exported(out, MIME_XLSX, "the workbook")
         return out
 
     def close(self) -> None:
@@ -436,7 +429,7 @@ class SoilCurveExplorer(_Explorer):
 
     def _build_figure(self):
         sink, shear = self.curves()
-        self._live = _LiveFigure((10.0, 4.0), "soil")
+        self._live = LiveFigure((10.0, 4.0), "soil")
         self.figure = self._live.figure
         axes = [self.figure.add_subplot(1, 2, k) for k in (1, 2)]
         # fixed margins, not a layout engine, which would be recomputed on every redraw

@@ -2,22 +2,25 @@
 
 :class:`ModelExplorer` puts sliders on the soil, vehicle and track
 parameters of a case and keeps two figures up to date: the slip sweep
-(:func:`trackcalc.plotting.plot_performance`) and, below it with its own
+(:func:`trackcalc.ui.plotting.plot_performance`) and, below it with its own
 slip slider, the panels the caller chooses — the contact pressure or the
-shear stress along the track (:func:`trackcalc.plotting.plot_contact_distribution`)
-and the deformed track over the soil (:func:`trackcalc.plotting.plot_track_shape`).
+shear stress along the track (:func:`trackcalc.ui.plotting.plot_contact_distribution`)
+and the deformed track over the soil (:func:`trackcalc.ui.plotting.plot_track_shape`).
 Optional controls (``extra=``) set the tilt of the rigid and flexible tracks
 (or leave it to the weight transfer), the exit-angle rule and ratio, and
 the sinkage mode.  The logic needs no kernel: setting
 ``explorer.sliders["c_a"].value`` in plain Python runs the same handler a
 browser would, so it is tested with pytest.
 
-The pieces both explorers share live here too: :class:`ValueSlider` (a
-slider whose value the browser's rounding cannot change, with a box to type
-an exact number), the figures (an ipympl canvas when ipympl is installed,
-else a PNG image; never a pyplot figure, so no other cell shows them), the
-redraw that blits the moving lines, the export with a download link, and
-the registry that closes an explorer when its cell runs again.
+The pieces both explorers share have rooms of their own: the sliders and
+buttons in :mod:`trackcalc.ui.controls` (:class:`ValueSlider`, a slider whose
+value the browser's rounding cannot change, with a box to type an exact
+number; the slider tables), the figures and their fast redraw in
+:mod:`trackcalc.ui.canvas` (an ipympl canvas when ipympl is installed, else a
+PNG image; never a pyplot figure, so no other cell shows them), and the
+scheduling, export and registry that closes an explorer when its cell runs
+again in :mod:`trackcalc.ui.explorer`.  The names of :data:`__all__` that
+live there are importable from here as before.
 
 Not imported by ``import trackcalc``.  No ``%matplotlib`` magic is needed:
 the explorers make their own canvases.
@@ -25,36 +28,42 @@ the explorers make their own canvases.
 
 from __future__ import annotations
 
-import asyncio
-import base64
 import dataclasses
 import html
-import io
-import math
 import textwrap
 import time
 import warnings
-import weakref
-from dataclasses import dataclass
-from decimal import Decimal
-from pathlib import Path
 
 import ipywidgets as widgets
-import matplotlib.pyplot as plt
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.figure import Figure
 
 from ..core.errors import InputError, TrackcalcError
-from ..core.parameters import EXIT_RULES, SINKAGE_MODES, parameter
+from ..core.parameters import parameter
 from ..iotools.workbook import EXPLORER_MARK, write_workbook
 from ..models import contact_solution, sweep
+from .canvas import LiveFigure, follow_lines, live_canvas_available, use_interactive_backend
+from .controls import (
+    CHOICES,
+    EXTRA_CONTROLS,
+    EXTRA_SLIDERS,
+    MIME_XLSX,
+    SLIDERS,
+    SOIL_SHEAR_SLIDERS,
+    SPEED_SLIDER,
+    ChoiceSpec,
+    SliderSpec,
+    ValueSlider,
+    button,
+    case_sliders,
+    from_browser,
+    label_width,
+    to_si,
+)
+from .explorer import Explorer
 from .plotting import (
-    FastRedraw,
     contact_line_data,
     contact_title,
     draw_track_shape,
-    follow_lines,
     performance_data,
     plot_contact_distribution,
     plot_performance,
@@ -68,6 +77,7 @@ __all__ = ["SliderSpec", "ChoiceSpec", "SLIDERS", "SOIL_SHEAR_SLIDERS", "SPEED_S
            "PANELS", "ModelExplorer", "ValueSlider", "use_interactive_backend",
            "live_canvas_available"]
 
+
 #: Points of the explorer's default slip sweep.
 DEFAULT_SLIP_POINTS = 61
 
@@ -78,753 +88,6 @@ DEFAULT_SLIP_POINTS = 61
 #: one (bench/bench_explorer.py).
 CONTINUOUS_UPDATE_BUDGET_S = 0.1
 
-#: Changes that arrive from the browser within this time after an update
-#: [s] are gathered into one update with the latest values: a burst of key
-#: presses never queues up updates of values already passed.
-COALESCE_S = 0.02
-
-#: What the explorer cell shows where its widgets cannot be (a notebook
-#: opened without running it): this line above a picture of the figures.
-STATIC_NOTE = "Run the notebook to get the sliders (a picture of the starting case):"
-
-#: The one line said when ipympl is missing.
-NO_IPYMPL_NOTE = ("The plots are images redrawn on each change; for live figures install "
-                  "ipympl (python -m pip install ipympl) and restart the kernel.")
-
-_MIME_XLSX = "application/vnd.openxmlformats-officedocument.spreadsheetml.sheet"
-_MIME_TOML = "application/toml"
-
-
-# ---------------------------------------------------------------------------
-# Figures: a live ipympl canvas, or a PNG image
-# ---------------------------------------------------------------------------
-
-def live_canvas_available() -> bool:
-    """Whether ipympl is installed, so the explorers show live canvases [-]."""
-    try:
-        import ipympl.backend_nbagg  # noqa: F401
-    except ImportError:
-        return False
-    return True
-
-
-def use_interactive_backend() -> bool:
-    """Make pyplot's figures live ipympl canvases in a notebook; return whether it could.
-
-    The explorers do not need this (they make their own canvases).  For
-    pyplot figures of one's own: with ipympl installed this is
-    ``%matplotlib widget``; without it, one line says what to install and
-    pyplot stays as it is (the notebook's ``%matplotlib inline`` images).
-
-    Returns
-    -------
-    bool
-        True if pyplot now draws on ipympl canvases [-]
-    """
-    if not live_canvas_available():
-        print(NO_IPYMPL_NOTE)
-        return False
-    try:
-        from IPython import get_ipython
-    except ImportError:  # pragma: no cover - ipywidgets depends on IPython
-        get_ipython = None
-    shell = get_ipython() if get_ipython else None
-    if shell is not None and getattr(shell, "kernel", None) is not None:
-        shell.run_line_magic("matplotlib", "widget")
-    else:
-        plt.switch_backend("module://ipympl.backend_nbagg")
-    return True
-
-
-def _in_kernel() -> bool:
-    """Whether this runs in a Jupyter kernel (a notebook, Voilà), not plain Python."""
-    try:
-        from IPython import get_ipython
-    except ImportError:  # pragma: no cover - ipywidgets depends on IPython
-        return False
-    return getattr(get_ipython(), "kernel", None) is not None
-
-
-def _use_live_canvas() -> bool:
-    """ipympl canvases in a kernel with ipympl; PNG images elsewhere (plain Python, tests)."""
-    return _in_kernel() and live_canvas_available()
-
-
-class _LiveFigure:
-    """One figure of an explorer: its canvas, the widget that shows it, its fast redraw.
-
-    The figure is not a pyplot figure (pyplot would show it again in any
-    cell that calls ``plt.show()``): in a kernel with ipympl installed it
-    gets an ipympl canvas and manager, else an Agg canvas shown as a PNG
-    image.
-    """
-
-    def __init__(self, figsize, name: str):
-        self.name = name
-        self.figure = Figure(figsize=figsize)
-        self.fast = None
-        if _use_live_canvas():
-            from ipympl.backend_nbagg import Canvas, FigureManager
-
-            canvas = Canvas(self.figure)
-            FigureManager(canvas, 0)
-            canvas.header_visible = False
-            canvas.footer_visible = False
-            canvas.resizable = False
-            canvas.toolbar_position = "right"
-            self.view, self._image = canvas, None
-        else:
-            FigureCanvasAgg(self.figure)
-            self._image = widgets.Image(format="png")
-            self.view = self._image
-        self.view.add_class("trackcalc-figure")
-        self.view.add_class(f"trackcalc-figure-{name}")
-
-    @property
-    def live(self) -> bool:
-        """True on an ipympl canvas [-]."""
-        return self._image is None
-
-    def start(self, artists) -> None:
-        """Mark the moving artists and draw the first frame."""
-        self.fast = FastRedraw(self.figure, artists)
-        if self.live:
-            self.view.syncing_data_url = False  # no bare-base64 frame for the browser
-        self.redraw()
-        if self.live:
-            # what ipympl's own display (Canvas._repr_mimebundle_) sets and a canvas inside
-            # a box never gets: its size and a first image as a data URL (ipympl's frames
-            # before the browser is there store bare base64, which the browser cannot show)
-            canvas = self.view
-            ratio = getattr(canvas, "device_pixel_ratio", 1.0) or 1.0
-            w, h = canvas.get_width_height(physical=True)
-            canvas.syncing_data_url = True
-            canvas._size = (w / ratio, h / ratio)
-            canvas._data_url = "data:image/png;base64," + base64.b64encode(
-                self.png()).decode("ascii")
-            canvas.syncing_data_url = False
-
-    def redraw(self) -> str:
-        """Show the moved artists (``"blit"``) or everything (``"full"``)."""
-        how = self.fast.redraw()
-        if self._image is not None:
-            self._image.value = self.png()
-        return how
-
-    def png(self) -> bytes:
-        """The canvas as drawn, as PNG bytes."""
-        from PIL import Image
-
-        pixels = np.asarray(self.figure.canvas.buffer_rgba())
-        with io.BytesIO() as out:
-            Image.fromarray(pixels).save(out, format="png")
-            return out.getvalue()
-
-    def picture(self, dpi=72) -> bytes:
-        """The whole figure at a low resolution, as PNG bytes (for the static picture)."""
-        with io.BytesIO() as out:
-            self.figure.savefig(out, format="png", dpi=dpi)
-            return out.getvalue()
-
-    def close(self) -> None:
-        if self.live:
-            self.view.close()
-        else:
-            self._image.close()
-
-
-# ---------------------------------------------------------------------------
-# A slider whose value the browser cannot change
-# ---------------------------------------------------------------------------
-
-def _decimals(step: float) -> int:
-    """Decimals of a slider step: 0.01 -> 2, 0.05 -> 2, 0.5 -> 1, 1 -> 0."""
-    return max(0, -math.floor(math.log10(step) + 1e-9))
-
-
-def _fmt_decimals(fmt: str) -> int:
-    """Decimals of a readout format such as ``".2f"`` (0 without a precision)."""
-    return int(fmt.split(".")[1].rstrip("f")) if "." in fmt else 0
-
-
-def to_si(value: float, scale: float) -> float:
-    """A value in display units in SI, as the decimal numbers multiply: 5.3 kN -> 5300.0 N.
-
-    Examples
-    --------
-    >>> 5.300000000000001 * 1000.0, to_si(5.3, 1000.0), to_si(25.5, 0.001)
-    (5300.000000000001, 5300.0, 0.0255)
-    """
-    return float(Decimal(repr(float(value))) * Decimal(repr(float(scale))))
-
-
-class ValueSlider:
-    """A slider and a box for a number, on one value the browser's rounding cannot change.
-
-    Parameters
-    ----------
-    name : str
-        the name; the widgets get the CSS classes ``trackcalc-slider-<name>``
-        and ``trackcalc-value-<name>`` [-]
-    description : str
-        the text beside the slider, unit in brackets [-]
-    value : float
-        the starting value [display unit]
-    lo, hi, step : float
-        the slider's range and step [display unit]
-    fmt : str
-        format of the number in the box for values on the step [-]
-    tooltip : str, optional
-        shown on hovering the slider [-]
-    label_width : str, optional
-        CSS width of the description, wide enough for the unit [-]
-    on_change : callable, optional
-        ``on_change(control, from_browser)`` after a real change [-]
-
-    Attributes
-    ----------
-    value : float
-        the value in use [display unit]: the starting value, exactly, until
-        the user moves the slider (then the decimal the slider shows, on its
-        step) or types a number in the box (then that number)
-    start : float
-        the starting value [display unit]
-    slider : ipywidgets.FloatSlider
-        the slider (no readout: the box shows the value)
-    box : ipywidgets.Text
-        the value, to read or to type; a number beyond the slider's range
-        widens the range
-    note : str
-        what the last typed text did that needs saying (empty if nothing)
-    widget : ipywidgets.HBox
-        slider and box
-
-    Notes
-    -----
-    A FloatSlider's browser view rounds its value to the step and sends it
-    back on first display (and whenever the kernel sets a value off the
-    step).  An incoming value equal to the slider's rounding of
-    :attr:`value` — from 0 or from the slider's minimum, as the browser
-    counts its steps — is taken as that echo and changes nothing.
-
-    Examples
-    --------
-    >>> s = ValueSlider("k_c", "k_c [kN/m^(n+1)]", 5.27, 0.0, 50.0, 0.1, ".2f")
-    >>> s.slider.value = 5.3  # the browser's echo of 5.27 on its 0.1 step
-    >>> s.value, s.moved
-    (5.27, False)
-    >>> s.slider.value = 5.4  # a real move: the decimal shown
-    >>> s.value, s.box.value
-    (5.4, '5.40')
-    >>> s.box.value = "75"  # typed above the range: the range follows
-    >>> s.value, s.slider.max
-    (75.0, 75.0)
-    """
-
-    def __init__(self, name, description, value, lo, hi, step, fmt, tooltip="",
-                 label_width="15em", on_change=None):
-        self.name = name
-        self.description = description
-        self.step = float(step)
-        self.fmt = fmt
-        self.start = float(value)
-        self.value = float(value)
-        self.note = ""
-        self.on_change = on_change
-        self._holding = False
-        self.slider = widgets.FloatSlider(
-            value=self.value, min=min(lo, self.value), max=max(hi, self.value), step=step,
-            readout=False, description=description, tooltip=tooltip,
-            style={"description_width": label_width},
-            layout=widgets.Layout(width=f"calc({label_width} + 8.5em)"))
-        self.box = widgets.Text(value=self.text(), continuous_update=False,
-                                tooltip=f"{description}: type a number and press Enter",
-                                layout=widgets.Layout(width="5.8em"))
-        self.slider.add_class("trackcalc-slider")
-        self.slider.add_class(f"trackcalc-slider-{name}")
-        self.box.add_class("trackcalc-value")
-        self.box.add_class(f"trackcalc-value-{name}")
-        self.widget = widgets.HBox([self.slider, self.box])
-        self.slider.observe(self._on_slider, names="value")
-        self.box.observe(self._on_box, names="value")
-
-    # -- state -----------------------------------------------------------
-
-    @property
-    def moved(self) -> bool:
-        """Whether :attr:`value` differs from the start [-]."""
-        return self.value != self.start
-
-    @property
-    def disabled(self) -> bool:
-        return self.slider.disabled
-
-    @disabled.setter
-    def disabled(self, value: bool) -> None:
-        self.slider.disabled = self.box.disabled = bool(value)
-
-    def text(self, value=None) -> str:
-        """A value as the box shows it: on the step in the slider's format, else 6 digits."""
-        v = self.value if value is None else float(value)
-        d = _fmt_decimals(self.fmt)
-        return format(v, self.fmt) if round(v, d) == v else f"{v:.6g}"
-
-    def is_echo(self, shown: float) -> bool:
-        """Whether a slider value is the browser's rounding of :attr:`value` [-]."""
-        v, lo, hi = self.value, self.slider.min, self.slider.max
-        if shown == v:
-            return True
-        for grid in (round(v / self.step) * self.step,
-                     lo + round((v - lo) / self.step) * self.step):
-            grid = min(max(grid, lo), hi)
-            if abs(shown - grid) <= 1e-9 * max(1.0, abs(grid)):
-                return True
-        return False
-
-    def set(self, value: float) -> None:
-        """Set :attr:`value` exactly (from Python), the slider to it and the box; no callback."""
-        self.value = float(value)
-        self.note = ""
-        self._show(move_slider=True)
-
-    def reset(self) -> None:
-        """Back to the start, without a callback."""
-        self.set(self.start)
-
-    # -- events ----------------------------------------------------------
-
-    def _show(self, move_slider: bool) -> None:
-        self._holding = True
-        try:
-            if move_slider:
-                v = self.value
-                if v > self.slider.max:
-                    self.slider.max = v
-                if v < self.slider.min:
-                    self.slider.min = v
-                self.slider.value = v
-            self.box.value = self.text()
-        finally:
-            self._holding = False
-
-    def _on_slider(self, change) -> None:
-        if self._holding:
-            return
-        shown = float(change["new"])
-        if self.is_echo(shown):
-            return
-        self.value = round(shown, _decimals(self.step))
-        self.note = ""
-        self._show(move_slider=False)
-        self._changed(change)
-
-    def _on_box(self, change) -> None:
-        if self._holding:
-            return
-        text = change["new"].strip()
-        try:
-            value = float(text.replace(",", "."))
-            if not math.isfinite(value):
-                raise ValueError(text)
-        except ValueError:
-            self.note = f"{self.description}: {text!r} is not a number; it keeps {self.text()}"
-            self._show(move_slider=False)
-            self._changed(change)
-            return
-        lo, hi = self.slider.min, self.slider.max
-        self.value = value
-        self.note = ""
-        if not lo <= value <= hi:
-            self.note = (f"{self.description}: {self.text()} is beyond the slider's range "
-                         f"{format(lo, self.fmt)} to {format(hi, self.fmt)}; the range now "
-                         "includes it")
-        self._show(move_slider=True)
-        self._changed(change)
-
-    def _changed(self, change) -> None:
-        if self.on_change is not None:
-            self.on_change(self, _from_browser(change))
-
-
-def _from_browser(change) -> bool:
-    """Whether a trait change came from the browser (ipywidgets locks the property then)."""
-    owner = change.get("owner") if isinstance(change, dict) else getattr(change, "owner", None)
-    return bool(getattr(owner, "_property_lock", None))
-
-
-def _running_loop():
-    try:
-        return asyncio.get_running_loop()
-    except RuntimeError:
-        return None
-
-
-# ---------------------------------------------------------------------------
-# What both explorers share: scheduling, export, registry, display
-# ---------------------------------------------------------------------------
-
-#: The explorers alive: ``{(cell, kind, export name): [(weakref, execution count), ...]}``.
-_LIVE: dict = {}
-
-
-def _execution() -> tuple:
-    """The running notebook cell and its execution count, or ``("", None)`` outside a kernel.
-
-    The cell is the id JupyterLab sends with the code, else (nbclient, Voilà)
-    a hash of the code itself: running the same cell again gives the same key.
-    """
-    try:
-        from IPython import get_ipython
-
-        shell = get_ipython()
-        kernel = getattr(shell, "kernel", None)
-        parent = (kernel.get_parent("shell") if kernel is not None else None) or {}
-    except Exception:  # noqa: BLE001 - an old or odd kernel: no registry
-        return "", None
-    if not parent:
-        return "", None
-    cell = parent.get("metadata", {}).get("cellId") or ""
-    if not cell:
-        code = parent.get("content", {}).get("code", "")
-        cell = f"code-{hash(code) & 0xFFFFFFFF:08x}"
-    return cell, getattr(shell, "execution_count", None)
-
-
-def _register(explorer) -> None:
-    """Close the explorers this cell made in an earlier run (same kind and export name)."""
-    cell, count = _execution()
-    if count is None:  # plain Python: nothing runs again
-        return
-    key = (cell, explorer._kind, explorer.export_name)
-    kept = []
-    for ref, old_count in _LIVE.get(key, []):
-        other = ref()
-        if other is None:
-            continue
-        if old_count != count:
-            other.close()
-        else:
-            kept.append((ref, old_count))
-    _LIVE[key] = [*kept, (weakref.ref(explorer), count)]
-
-
-def _free_path(path: Path) -> Path:
-    """``path``, or with ``_2``, ``_3``, ... before the suffix if it exists."""
-    if not path.exists():
-        return path
-    k = 2
-    while True:
-        candidate = path.with_name(f"{path.stem}_{k}{path.suffix}")
-        if not candidate.exists():
-            return candidate
-        k += 1
-
-
-def _download_link(path: Path, mime: str) -> str:
-    data = base64.b64encode(path.read_bytes()).decode("ascii")
-    name = html.escape(path.name, quote=True)
-    return (f"<a download=\"{name}\" href=\"data:{mime};base64,{data}\" "
-            f"class=\"trackcalc-download\" style=\"text-decoration: underline\">"
-            f"download {html.escape(path.name)}</a>")
-
-
-class _Explorer:
-    """The machinery both explorers share (not public)."""
-
-    _kind = "explorer"
-
-    def _start_machinery(self, export_name: str) -> None:
-        self.export_name = export_name
-        self.update_count = 0
-        self.last_update_s = float("nan")
-        self.last_timings = {}
-        self.last_redraw = {}
-        self._want = None
-        self._handle = None
-        self._quiet_until = 0.0
-        self._closed = False
-        self.progress = widgets.HTML(layout=widgets.Layout(display="none"))
-        self.progress.add_class("trackcalc-progress")
-        self._set_progress("done")
-        self.export_status = widgets.HTML()
-        self.export_status.add_class("trackcalc-export-status")
-        self.note = widgets.HTML(f"<i>{html.escape(NO_IPYMPL_NOTE)}</i>"
-                                 if _in_kernel() and not live_canvas_available() else "")
-        _register(self)
-
-    # -- scheduling ------------------------------------------------------
-
-    def _request(self, what: str, from_browser: bool) -> None:
-        """Ask for an update (``"update"``) or a redraw of the panels (``"panels"``).
-
-        From Python it runs at once.  From the browser it runs from the
-        event loop, after the messages already waiting: changes that arrive
-        during an update, or within :data:`COALESCE_S` after it, become one
-        update with the latest values.
-        """
-        self._want = "update" if "update" in (what, self._want) else what
-        loop = _running_loop() if from_browser else None
-        if loop is None:
-            if self._handle is not None:
-                self._handle.cancel()
-                self._handle = None
-            self._flush()
-            return
-        if self._handle is None:
-            self._set_progress("busy")
-            delay = COALESCE_S if time.monotonic() < self._quiet_until else 0.0
-            self._handle = loop.call_later(delay, self._flush)
-
-    def _flush(self) -> None:
-        self._handle = None
-        what, self._want = self._want, None
-        if what is None or self._closed:
-            return
-        try:
-            self._guarded(self.update if what == "update" else self._update_panels_only)
-        finally:
-            self._quiet_until = time.monotonic() + COALESCE_S
-            self.update_count += 1
-            self._set_progress("done")
-
-    def _update_panels_only(self):  # pragma: no cover - the soil explorer has no panels
-        return self.update()
-
-    def _set_progress(self, state: str) -> None:
-        ms = 1e3 * self.last_update_s if math.isfinite(self.last_update_s) else 0.0
-        parts = "".join(f" data-{k}-ms=\"{1e3 * v:.1f}\"" for k, v in self.last_timings.items())
-        parts += "".join(f" data-redraw-{k}=\"{v}\"" for k, v in self.last_redraw.items())
-        self.progress.value = (f"<span data-state=\"{state}\" data-count=\"{self.update_count}\""
-                               f" data-ms=\"{ms:.1f}\"{parts}>{state} {self.update_count}</span>")
-
-    def _guarded(self, action) -> None:
-        """Run a callback's action; no exception escapes into the widget machinery."""
-        try:
-            action()
-        except Exception as exc:  # noqa: BLE001 - shown to the user instead of lost
-            self._set_error(exc, unexpected=not isinstance(exc, TrackcalcError))
-
-    # -- export ----------------------------------------------------------
-
-    def _export_target(self, path, suffix: str) -> Path:
-        """The file to write: ``path`` or the export box's text, never an existing file."""
-        text = self.export_path.value.strip() if path is None else str(path)
-        target = Path(text or self.export_name).expanduser()
-        if target.suffix.lower() not in (".xlsx", ".toml"):
-            target = target.with_name(target.name + suffix)
-        elif target.suffix.lower() != suffix:
-            target = target.with_suffix(suffix)
-        return _free_path(target.absolute())
-
-    def _exported(self, out: Path, mime: str, what: str) -> None:
-        self.export_status.value = (
-            f"<span style='color:#060'>✓ Wrote {what} <code>{html.escape(str(out))}</code></span>"
-            f" — {_download_link(out, mime)}")
-
-    def _export_failed(self, exc) -> None:
-        self.export_status.value = (
-            f"<span style='color:#b00'><b>Export failed</b>: {html.escape(str(exc))}</span>"
-            "<br>Nothing was written; change the name or folder and export again.")
-
-    # -- display and closing ---------------------------------------------
-
-    def _figures(self):
-        return list(self.live_figures.values())
-
-    def close(self) -> None:
-        """Close the figures and the widgets (the cell's output goes blank)."""
-        if self._closed:
-            return
-        self._closed = True
-        if self._handle is not None:
-            self._handle.cancel()
-            self._handle = None
-        for fig in self._figures():
-            fig.close()
-        for w in self._own_widgets():
-            w.close()
-        for key, entries in list(_LIVE.items()):
-            _LIVE[key] = [(ref, n) for ref, n in entries if ref() not in (self, None)]
-            if not _LIVE[key]:
-                del _LIVE[key]
-
-    def _own_widgets(self):
-        out, stack = [], [self.widget]
-        while stack:
-            w = stack.pop()
-            out.append(w)
-            stack.extend(getattr(w, "children", ()))
-        return out
-
-    def static_html(self) -> str:
-        """The static picture: :data:`STATIC_NOTE` and the figures as images."""
-        images = "".join(
-            f"<img src=\"data:image/png;base64,{base64.b64encode(f.picture()).decode('ascii')}\""
-            f" alt=\"{html.escape(f.name)}\" style=\"max-width: 100%\"><br>"
-            for f in self._figures())
-        return f"<p><i>{html.escape(STATIC_NOTE)}</i></p>{images}"
-
-    def _repr_mimebundle_(self, **kwargs):
-        """Display as :attr:`widget`; without a kernel, a picture and one line instead."""
-        bundle = self.widget._repr_mimebundle_(**kwargs)
-        bundle["text/plain"] = f"{type(self).__name__}: {STATIC_NOTE[:-1]}."
-        bundle["text/html"] = self.static_html()
-        return bundle
-
-
-@dataclass(frozen=True)
-class SliderSpec:
-    """One slider of :class:`ModelExplorer`.
-
-    Attributes: ``name`` (key in :attr:`ModelExplorer.sliders`), ``table``
-    and ``key`` of the case parameter, ``label`` and ``unit`` shown beside
-    the slider, ``to_si`` (SI value of one display unit), ``step`` and
-    ``fmt`` (readout format) of the slider, and the functions ``lo`` and
-    ``hi`` giving the range from the case value in display units.
-    """
-
-    name: str
-    table: str
-    key: str
-    label: str
-    unit: str
-    to_si: float
-    step: float
-    fmt: str
-    lo: object
-    hi: object
-
-    @property
-    def description(self) -> str:
-        """The text beside the slider, unit in brackets."""
-        return f"{self.label} [{self.unit}]"
-
-    def display_value(self, case) -> float:
-        """The case's value in display units (0 for an unset value, the automatic tilt)."""
-        value = getattr(getattr(case, self.table), self.key)
-        return 0.0 if value is None else value / self.to_si
-
-
-@dataclass(frozen=True)
-class ChoiceSpec:
-    """One set of toggle buttons of :class:`ModelExplorer`: a case key with named values."""
-
-    name: str
-    table: str
-    key: str
-    label: str
-    options: tuple[str, ...]
-
-    def value(self, case) -> str:
-        """The case's value."""
-        return getattr(getattr(case, self.table), self.key)
-
-
-def _slider(table, key, step, fmt, lo, hi) -> SliderSpec:
-    """A slider on one case key: label, display unit and scale from the registry.
-
-    Parameters
-    ----------
-    table, key : str
-        the case parameter (:func:`trackcalc.core.parameters.parameter`) [-]
-    step, fmt : float, str
-        the slider's step [display unit] and readout format [-]
-    lo, hi : callable
-        the slider's range from the case value [display unit]
-
-    Returns
-    -------
-    SliderSpec
-        named ``key`` in :attr:`ModelExplorer.sliders`
-
-    Examples
-    --------
-    >>> s = _slider("soil", "K", 0.5, ".1f", lambda v: 0.0, lambda v: 100.0)
-    >>> s.description, s.to_si
-    ('shear deformation modulus K [mm]', 0.001)
-    """
-    p = parameter(table, key)
-    return SliderSpec(key, table, key, p.label, p.display_unit, p.scale, step, fmt, lo, hi)
-
-
-#: The sliders every explorer has, in the order shown: ranges are set around
-#: the case's values; labels, units and scales are the registry's.
-SLIDERS = (
-    _slider("soil", "c_a", 0.01, ".2f", lambda v: 0.0, lambda v: max(3.0 * v, 10.0)),
-    _slider("soil", "delta", 0.1, ".1f",
-            lambda v: 0.0, lambda v: max(v, min(89.0, max(45.0, 1.5 * v)))),
-    _slider("soil", "K", 0.5, ".1f", lambda v: min(1.0, v), lambda v: max(4.0 * v, 100.0)),
-    _slider("soil", "k_c", 0.1, ".2f",
-            lambda v: min(0.0, 2.0 * v), lambda v: max(4.0 * abs(v), 50.0)),
-    _slider("soil", "k_phi", 1.0, ".0f",
-            lambda v: min(0.0, 2.0 * v), lambda v: max(4.0 * abs(v), 100.0)),
-    _slider("soil", "n", 0.01, ".2f", lambda v: min(0.1, v), lambda v: max(1.5, 1.5 * v)),
-    _slider("vehicle", "weight", 0.1, ".1f", lambda v: 0.25 * v, lambda v: 3.0 * v),
-    _slider("vehicle", "drawbar_height", 0.01, ".2f",
-            lambda v: 0.0, lambda v: max(3.0 * v, 1.0)),
-    _slider("track", "pretension", 0.1, ".1f", lambda v: 0.0, lambda v: max(3.0 * v, 10.0)),
-)
-
-#: The shear sliders of a case with ``[track] shear = "soil"``: c and phi take the
-#: places (and ranges) of c_a and delta, labelled from the registry.
-SOIL_SHEAR_SLIDERS = (
-    _slider("soil", "c", 0.01, ".2f", lambda v: 0.0, lambda v: max(3.0 * v, 10.0)),
-    _slider("soil", "phi", 0.1, ".1f",
-            lambda v: 0.0, lambda v: max(v, min(89.0, max(45.0, 1.5 * v)))),
-)
-
-#: The speed slider of a case with ``[track] internal_resistance_rule = "wong"``, after the
-#: vehicle's sliders.
-SPEED_SLIDER = _slider("vehicle", "speed", 0.1, ".1f", lambda v: 0.0,
-                       lambda v: max(3.0 * v, 30.0))
-
-
-def case_sliders(case) -> list:
-    """The explorer's base sliders for a case: :data:`SLIDERS`, on the shear pair in use.
-
-    With ``[track] shear = "soil"`` the shear sliders act on ``c`` and ``phi``
-    (:data:`SOIL_SHEAR_SLIDERS`) instead of ``c_a`` and ``delta``; with
-    ``[track] internal_resistance_rule = "wong"`` a speed slider (:data:`SPEED_SLIDER`)
-    follows the vehicle's.
-
-    Examples
-    --------
-    >>> import trackcalc
-    >>> [s.name for s in case_sliders(trackcalc.default_case())][:2]
-    ['c_a', 'delta']
-    >>> soil = trackcalc.default_case().replace(track__shear="soil")
-    >>> [s.description for s in case_sliders(soil)][:2]
-    ['cohesion c [kPa]', 'internal friction angle φ [deg]']
-    """
-    out = list(SLIDERS)
-    if case.track.shear == "soil":
-        out[0:2] = SOIL_SHEAR_SLIDERS
-    if case.track.internal_resistance_rule == "wong":
-        last = max(k for k, spec in enumerate(out) if spec.table == "vehicle")
-        out.insert(last + 1, SPEED_SLIDER)
-    return out
-
-
-#: Optional sliders of the rigid and flexible tracks (``extra=``).  The tilt
-#: slider comes with a checkbox: ticked, the tilt follows from the weight
-#: transfer (``[track] tilt = "auto"``).
-EXTRA_SLIDERS = (
-    _slider("track", "tilt", 0.05, ".2f",
-            lambda v: 0.0, lambda v: min(44.0, max(5.0, 2.0 * v))),
-    _slider("track", "exit_ratio", 0.01, ".2f", lambda v: 0.0, lambda v: 1.0),
-    _slider("track", "okello_C", 0.01, ".2f", lambda v: 0.0, lambda v: 1.0),
-)
-
-#: Optional toggle buttons (``extra=``).
-CHOICES = (
-    ChoiceSpec("sinkage", "track", "sinkage", parameter("track", "sinkage").label,
-               SINKAGE_MODES),
-    ChoiceSpec("exit_rule", "track", "exit_rule", parameter("track", "exit_rule").label,
-               EXIT_RULES),
-)
-
-#: Names accepted by ``ModelExplorer(extra=...)``.
-EXTRA_CONTROLS = tuple(s.name for s in EXTRA_SLIDERS) + tuple(c.name for c in CHOICES)
 
 #: Panels accepted by ``ModelExplorer(panels=...)``, drawn below the
 #: performance curves in the order given.
@@ -841,29 +104,7 @@ _PANEL_WIDTH, _STRESS_HEIGHT = 7.2, 2.3
 _PANEL_TITLE_SIZE = 9.5
 
 
-def _button(description: str, css_class: str, tooltip: str, icon: str = "",
-            width: str = "auto", **kwargs):
-    """A button of the explorers and the app, with its CSS class (the browser tests find it).
-
-    >>> _button("Reset", "trackcalc-reset", "Set every slider back").description
-    'Reset'
-    """
-    b = widgets.Button(description=description, icon=icon, tooltip=tooltip,
-                       layout=widgets.Layout(width=width), **kwargs)
-    b.add_class(css_class)
-    return b
-
-
-def _label_width(descriptions) -> str:
-    """A CSS width that shows the longest description in full.
-
-    0.52 em a character is the widest of the labels measured in Chromium
-    (13 px sans-serif: "frictional modulus k_φ [kN/m^(n+2)]" takes 16.9 em).
-    """
-    return f"{0.52 * max(len(d) for d in descriptions) + 1.0:.1f}em"
-
-
-class ModelExplorer(_Explorer):
+class ModelExplorer(Explorer):
     """Sliders on a case, and the plots of the track models kept up to date.
 
     Parameters
@@ -934,7 +175,7 @@ class ModelExplorer(_Explorer):
         ``{model: Line2D}`` of the pressure and shear-stress panels (empty
         without them); their axes are :attr:`pressure_ax`, :attr:`shear_ax`
     shape_artists : TrackShapeArtists or None
-        the artists of the shape panel (:func:`trackcalc.plotting.draw_track_shape`)
+        the artists of the shape panel (:func:`trackcalc.ui.plotting.draw_track_shape`)
     contact_solutions : dict
         ``{model: ContactSolution}``: what the panels show, the solve of each
         model at :attr:`pressure_slip` for :attr:`case`
@@ -977,7 +218,7 @@ class ModelExplorer(_Explorer):
     (``set_data``, a wheel's ``center``); the figures are never rebuilt,
     their limits stay while they still suit the data, and a figure whose
     axes did not change is redrawn by blitting the moving artists
-    (:class:`trackcalc.plotting.FastRedraw`).  Changes from the browser are
+    (:class:`trackcalc.ui.canvas.FastRedraw`).  Changes from the browser are
     gathered: a burst of steps gives one update with the last values.
 
     A :class:`~trackcalc.TrackcalcError` from the case check or the solve
@@ -1027,7 +268,7 @@ class ModelExplorer(_Explorer):
         self._base_specs = case_sliders(case)
         self._specs = self._base_specs + [s for s in EXTRA_SLIDERS if s.name in self.extra]
         self._choice_specs = [c for c in CHOICES if c.name in self.extra]
-        widths = {id(s): _label_width([t.description for t in group])
+        widths = {id(s): label_width([t.description for t in group])
                   for group in self._columns() for s in group}
         self.controls = {}
         for spec in self._specs:
@@ -1059,19 +300,19 @@ class ModelExplorer(_Explorer):
         slip_label = f"slip of {panel_words.get(self.panels, 'the plots below')} [%]"
         self.slip_control = ValueSlider(
             "slip", slip_label, float(np.clip(100.0 * pressure_slip, s_lo, s_hi)), s_lo, s_hi,
-            0.5, ".1f", label_width=_label_width([slip_label]),
+            0.5, ".1f", label_width=label_width([slip_label]),
             on_change=lambda _c, from_browser: self._request("panels", from_browser))
         self.slip_slider = self.slip_control.slider
         self.status = widgets.HTML()
         self.status.add_class("trackcalc-status")
-        self.reset_button = _button("Reset to the case", "trackcalc-reset",
+        self.reset_button = button("Reset to the case", "trackcalc-reset",
                                     "Set every control back to the starting case")
         self.export_path = widgets.Text(
             value=f"{export_name}.xlsx", description="workbook",
             tooltip="File name (or path) of the workbook; an existing file is never replaced",
             style={"description_width": "5em"}, layout=widgets.Layout(width="28em"))
         self.export_path.add_class("trackcalc-export-name")
-        self.export_button = _button(
+        self.export_button = button(
             "Export to Excel", "trackcalc-export",
             "Write the case and results shown as a calculation workbook", icon="file-excel-o")
         self._start_machinery(export_name)
@@ -1289,14 +530,14 @@ class ModelExplorer(_Explorer):
         except (TrackcalcError, OSError) as exc:
             self._export_failed(exc)
             return None
-        self._exported(out, _MIME_XLSX, "the workbook")
+        self._exported(out, MIME_XLSX, "the workbook")
         return out
 
     # -- internals -------------------------------------------------------
 
     def _build_figures(self) -> None:
         """The performance curves on one figure, the panels on another, at fixed margins."""
-        perf = _LiveFigure(_PERF_SIZE, "performance")
+        perf = LiveFigure(_PERF_SIZE, "performance")
         w, h = _PERF_SIZE
         # fixed margins, not a layout engine: the layout would be recomputed
         # on every full redraw and jump with the tick labels
@@ -1348,7 +589,7 @@ class ModelExplorer(_Explorer):
         else:
             body = _STRESS_HEIGHT * len(stress) + gap * (len(stress) - 1)
         total = top + bottom + body
-        panel = _LiveFigure((_PANEL_WIDTH, total), "panels")
+        panel = LiveFigure((_PANEL_WIDTH, total), "panels")
         fig = panel.figure
         box = dict(left=0.115, right=0.985, bottom=bottom / total, top=1.0 - top / total)
         if shape and stress:
@@ -1473,12 +714,12 @@ class ModelExplorer(_Explorer):
 
     def _on_choice(self, change) -> None:
         if not getattr(self, "_holding", False):
-            self._request("update", _from_browser(change))
+            self._request("update", from_browser(change))
 
     def _on_tilt_auto(self, change) -> None:
         self.controls["tilt"].disabled = bool(change["new"])
         if not getattr(self, "_holding", False):
-            self._request("update", _from_browser(change))
+            self._request("update", from_browser(change))
 
     def _set_ok(self, caught=()) -> None:
         df = self.results
