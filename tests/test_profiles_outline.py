@@ -1,4 +1,4 @@
-"""Tests of the outlines of trackcalc.equations.profiles: circular_arc, rigid_outline,
+"""Tests of the outlines of trackcalc.equations.profiles: the span arc, rigid_outline,
 flexible_outline (the whole track of a solved state, which the plots draw)."""
 
 import numpy as np
@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 
 from trackcalc.equations.contact import graded_rule
 from trackcalc.equations.profiles import (
-    circular_arc,
+    _circular_arc,
     flexible_outline,
     flexible_profile,
     rigid_outline,
@@ -43,12 +43,12 @@ REAR = np.array([0.023, 0.03, 0.05, 0.12])
 
 
 # ---------------------------------------------------------------------------
-# circular_arc
+# the span arc (_circular_arc)
 # ---------------------------------------------------------------------------
 
 def test_circular_arc_quarter_circle():
     # a quarter of the unit circle from its bottom, heading along x: closed form
-    x, z, slope = circular_arc(0.0, 0.0, 0.0, 1.0, np.pi / 2)
+    x, z, slope = _circular_arc(0.0, 0.0, 0.0, 1.0, np.pi / 2)
     assert x == pytest.approx(1.0, abs=1e-15)
     assert z == pytest.approx(1.0, abs=1e-15)
     assert slope == pytest.approx(np.pi / 2, abs=1e-15)
@@ -56,7 +56,7 @@ def test_circular_arc_quarter_circle():
 
 def test_circular_arc_straight_line_needs_no_special_case():
     s = np.linspace(0.0, 2.0, 5)
-    x, z, slope = circular_arc(1.0, 0.5, 0.3, 0.0, s)
+    x, z, slope = _circular_arc(1.0, 0.5, 0.3, 0.0, s)
     np.testing.assert_allclose(x, 1.0 + s * np.cos(0.3), rtol=1e-15, atol=1e-15)
     np.testing.assert_allclose(z, 0.5 + s * np.sin(0.3), rtol=1e-15, atol=1e-15)
     np.testing.assert_array_equal(slope, np.full(5, 0.3))
@@ -67,7 +67,7 @@ def test_circular_arc_straight_line_needs_no_special_case():
 def test_circular_arc_points_lie_on_the_circle(slope0, curvature, fraction):
     # the centre is a radius along the normal (-sin, cos) of the start's direction
     s = fraction * np.pi / curvature  # up to half the circle
-    x, z, slope = circular_arc(0.2, 0.1, slope0, curvature, s)
+    x, z, slope = _circular_arc(0.2, 0.1, slope0, curvature, s)
     cx, cz = 0.2 - np.sin(slope0) / curvature, 0.1 + np.cos(slope0) / curvature
     assert np.hypot(x - cx, z - cz) == pytest.approx(1.0 / curvature, rel=1e-12)
     assert slope == pytest.approx(slope0 + curvature * s, rel=1e-15, abs=1e-15)
@@ -75,10 +75,10 @@ def test_circular_arc_points_lie_on_the_circle(slope0, curvature, fraction):
 
 def test_circular_arc_broadcasts():
     s = np.linspace(0.0, 1.0, 7)
-    x, z, slope = circular_arc(np.zeros((3, 1)), np.zeros((3, 1)), np.zeros((3, 1)),
+    x, z, slope = _circular_arc(np.zeros((3, 1)), np.zeros((3, 1)), np.zeros((3, 1)),
                                np.array([[0.0], [0.5], [1.0]]), s)
     assert x.shape == z.shape == slope.shape == (3, 7)
-    x1, z1, _ = circular_arc(0.0, 0.0, 0.0, 0.5, s)
+    x1, z1, _ = _circular_arc(0.0, 0.0, 0.0, 0.5, s)
     np.testing.assert_array_equal(x[1], x1)
     np.testing.assert_array_equal(z[1], z1)
 

@@ -16,7 +16,7 @@ nor friction.
 The outlines (:func:`rigid_outline`, :func:`flexible_outline`) are the
 whole track of a solved state, in and out of the soil, for drawing it: the
 plate, or the path round both wheels with the span between them, built
-from the same arc (:func:`circular_arc`) as the span's nodes.  They take
+from the same arc (``_circular_arc``) as the span's nodes.  They take
 the state's angles in degrees, as :func:`trackcalc.models.sweep` gives them.
 
 Notes
@@ -64,7 +64,7 @@ from .geometry import (
 )
 
 __all__ = ["Profile", "rigid_profile", "flexible_profile", "flexible_geometry_valid",
-           "circular_arc", "rigid_outline", "flexible_outline"]
+           "rigid_outline", "flexible_outline"]
 
 
 @dataclass(frozen=True)
@@ -90,7 +90,7 @@ def _interval(start, length, rule, sing_start, sing_end):
     return s, ww, wp
 
 
-def circular_arc(x0, z0, slope0, curvature, s):
+def _circular_arc(x0, z0, slope0, curvature, s):
     r"""Points at arc lengths along a circular arc, and the slope there.
 
     Parameters
@@ -132,7 +132,7 @@ def circular_arc(x0, z0, slope0, curvature, s):
 
     Examples
     --------
-    >>> x, z, slope = circular_arc(0.0, 0.0, 0.0, 1.0, np.pi / 2)  # a quarter circle
+    >>> x, z, slope = _circular_arc(0.0, 0.0, 0.0, 1.0, np.pi / 2)  # a quarter circle
     >>> round(float(x), 12), round(float(z), 12), round(float(slope), 12)
     (1.0, 1.0, 1.570796326795)
     """
@@ -311,7 +311,7 @@ def flexible_profile(front_sinkage, rear_sinkage, radius, spacing, rule, exit_ru
     for start, length, ss, se in ((np.zeros_like(zf), s1, exit_at_surface, lifted & (s1 < S2)),
                                   (s2, S2 - s2, lifted & (s2 > 0), false)):
         s, ww, wp = _interval(start, length, inner_rule, ss, se)
-        xs, zs, slope = circular_arc(x_C[:, None], z_C[:, None], -a2f[:, None],
+        xs, zs, slope = _circular_arc(x_C[:, None], z_C[:, None], -a2f[:, None],
                                      kappa[:, None], s)
         pieces.append((S1[:, None] + s, xs, zs, slope, ww, wp))
     # rear arc
@@ -427,7 +427,7 @@ def flexible_outline(radius, spacing, front_sinkage, rear_sinkage, tilt, entry_a
 
     .. math:: \psi_H = \min\left(\alpha_{2r},\ \arccos(1 - z_r/r)\right)
 
-    The span C–F is the arc of :func:`circular_arc` from C, its slope
+    The span C–F is the arc of the span's nodes (``_circular_arc``) from C, its slope
     turning from :math:`-\alpha_{2f}` to :math:`\alpha_{1r}` (eq. 4.18), so
     of the arc length :math:`S = |CF| / \mathrm{sinc}\,\varphi` and the
     curvature :math:`2\varphi/S`, :math:`\varphi = (\alpha_{2f} +
@@ -475,7 +475,7 @@ def flexible_outline(radius, spacing, front_sinkage, rear_sinkage, tilt, entry_a
     S = np.hypot(F[0] - C[0], F[1] - C[1]) / np.sinc(half / np.pi)
     curvature = np.where(S > 0, 2.0 * half / np.where(S > 0, S, 1.0), 0.0)
     s = S[..., None] * np.linspace(0.0, 1.0, 121)
-    span = circular_arc(C[0][..., None], C[1][..., None], -a2f[..., None],
+    span = _circular_arc(C[0][..., None], C[1][..., None], -a2f[..., None],
                         curvature[..., None], s)[:2]
     psi_h = np.minimum(a2r, np.radians(entry_angle(np.maximum(zr, 0.0), r)))
     around_front = along(front, -np.pi - beta, a2f, 241)
