@@ -52,7 +52,8 @@ from ..iotools.load import load_case
 from ..iotools.workbook_reader import read_workbook
 from ..models import Case, contact_profile
 from ..reports.workbook import build_workbook
-from .widgets import ModelExplorer, _button
+from .controls import MIME_XLSX, button
+from .widgets import ModelExplorer
 
 __all__ = ["ENV_CASE", "NOTEBOOK", "INSTALL_HINT", "DEFAULT_PORT", "MODEL_LABELS",
            "TrackcalcApp", "build_app", "read_case_upload", "node_table_html",
@@ -82,7 +83,8 @@ MODEL_LABELS = {
     "flexible": "flexible track (wheels)",
 }
 
-XLSX_MIME = "application/vnd.openxmlformats-officedocument.spreadsheetml.sheet"
+#: The media type of the workbook download (the explorers' own).
+XLSX_MIME = MIME_XLSX
 
 #: Columns of the node table: ``(column of contact_profile, heading, scale, format)``.
 NODE_COLUMNS = (
@@ -182,7 +184,7 @@ def read_case_upload(name: str, content) -> tuple[Case, float | None]:
     return dataclasses.replace(case, origin=base), node_slip
 
 
-def node_table_html(case: Case, model: str, slip: float, sinkage=None) -> str:
+def node_table_html(case: Case, model: str, slip: float, sinkage=None, profile=None) -> str:
     """The stresses node by node along one track at one slip, as an HTML table.
 
     Parameters
@@ -195,6 +197,9 @@ def node_table_html(case: Case, model: str, slip: float, sinkage=None) -> str:
         the slip, in [0, 1] [-]
     sinkage : {"equilibrium", "chapter"}, optional
         sinkage mode of the rigid and flexible models; default the case's [-]
+    profile : pandas.DataFrame, optional
+        :func:`trackcalc.contact_profile` of the same arguments, if the
+        caller has it (saves a solve) [-]
 
     Returns
     -------
@@ -209,7 +214,7 @@ def node_table_html(case: Case, model: str, slip: float, sinkage=None) -> str:
     >>> text.count("<tr>") - 1   # the heading row, then one row per node
     64
     """
-    prof = contact_profile(case, model, slip, sinkage=sinkage)
+    prof = contact_profile(case, model, slip, sinkage=sinkage) if profile is None else profile
     head = "".join(f"<th>{html.escape(h)}</th>" for _, h, _, _ in NODE_COLUMNS)
     cols = [(prof[c].to_numpy() / scale, fmt) for c, _, scale, fmt in NODE_COLUMNS]
     rows = []
@@ -227,12 +232,12 @@ def node_table_html(case: Case, model: str, slip: float, sinkage=None) -> str:
 def workbook_bytes(case: Case, models, slip=None, node_slip=0.2, results=None) -> bytes:
     """The calculation workbook of a case, as the bytes of an ``.xlsx`` file.
 
-    Parameters are those of :func:`trackcalc.iotools.workbook.build_workbook`.
+    Parameters are those of :func:`trackcalc.reports.workbook.build_workbook`.
 
     Returns
     -------
     bytes
-        the workbook :func:`~trackcalc.iotools.workbook.write_workbook` would write
+        the workbook :func:`~trackcalc.reports.workbook.write_workbook` would write
     """
     book = build_workbook(case, models=models, slip=slip, node_slip=node_slip,
                           results=results)
@@ -357,7 +362,7 @@ class TrackcalcApp(widgets.VBox):
                                    layout=widgets.Layout(width="auto", margin="0 1.5em 0 0"))
             box.add_class(f"trackcalc-model-{m}")
             self.model_boxes[m] = box
-        self.export_button = _button(
+        self.export_button = button(
             "Export to Excel", "trackcalc-app-export",
             "The calculation workbook of the case and models on screen", icon="file-excel-o",
             width="14em", button_style="success")
@@ -487,13 +492,17 @@ class TrackcalcApp(widgets.VBox):
         return data
 
     def refresh_node_table(self) -> None:
-        """Recompute the node table for the explorer's case."""
+        """Recompute the node table for the explorer's case (the panels' solve if it is there)."""
         model, slip = self.node_model.value, self.node_slip.value / 100.0
         if model is None:
             self.node_table.value = ""
             return
+        # the explorer's panels solved this model at this slip already: the same profile
+        shown = self.explorer.contact_solutions.get(model)
+        profile = shown.profile if shown is not None and shown.slip == slip else None
         try:
-            self.node_table.value = node_table_html(self.explorer.case, model, slip)
+            self.node_table.value = node_table_html(self.explorer.case, model, slip,
+                                                    profile=profile)
         except TrackcalcError as exc:
             self.node_table.value = _error_html(f"No node table: {exc}")
 

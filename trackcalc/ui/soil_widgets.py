@@ -12,7 +12,8 @@ equation of its own.
 Setting ``explorer.sliders["n"].value`` in plain Python runs the same
 handler a browser would, so the logic is tested with pytest.  The sliders,
 the figure, the export and the registry of live explorers are those of
-:mod:`trackcalc.ui.widgets`.  Not imported by ``import trackcalc``.
+:mod:`trackcalc.ui.controls`, :mod:`trackcalc.ui.canvas` and
+:mod:`trackcalc.ui.explorer`.  Not imported by ``import trackcalc``.
 """
 
 from __future__ import annotations
@@ -29,35 +30,27 @@ import numpy as np
 
 from ..core.errors import InputError, TrackcalcError
 from ..core.parameters import parameter
-from ..equations.soil import (
-    bekker_pressure,
-    mohr_coulomb_shear_strength,
-    rubber_friction_limit,
-    shear_stress_development,
-)
+from ..equations.soil import bekker_pressure, shear_stress_development
 from ..fitting import SURFACES
 from ..iotools.atomic import write_atomic
 from ..iotools.casefile import default_case, default_case_text, parse_case
 from ..iotools.soiltoml import case_text, soil_toml
 from ..models import sweep
+from ..models.case import ShearLaw
 from ..reports.workbook import EXPLORER_MARK, write_workbook
-from .plotting import follow_lines
-from .widgets import (
-    _MIME_TOML,
-    _MIME_XLSX,
-    ValueSlider,
-    _button,
-    _Explorer,
-    _label_width,
-    _LiveFigure,
-    to_si,
-)
+from .canvas import LiveFigure, follow_lines
+from .controls import MIME_TOML, MIME_XLSX, ValueSlider, button, label_width, to_si
+from .explorer import Explorer
 
 __all__ = ["SoilCurveExplorer"]
 
 #: Plate sizes b [m] and normal pressures [Pa] drawn when no records are given.
 DEFAULT_WIDTHS = (0.05, 0.1, 0.15)
 DEFAULT_PRESSURES = (10e3, 20e3, 30e3, 40e3)
+
+#: The track's shear law (``[track] shear``) of each test surface: a rubber plate
+#: slides on the soil (eq. 4.1), steel grousers shear soil on soil (eq. 2.11).
+SURFACE_SHEAR = {"rubber": "rubber", "steel": "soil"}
 
 
 def _slider_specs(surface):
@@ -96,7 +89,7 @@ def _slider_specs(surface):
     return tuple(out)
 
 
-class SoilCurveExplorer(_Explorer):
+class SoilCurveExplorer(Explorer):
     """Sliders on k_c, k_phi, n and on c_a, delta, K; the soil curves follow.
 
     Parameters
@@ -147,7 +140,8 @@ class SoilCurveExplorer(_Explorer):
     -----
     A slider change recomputes the curves with :func:`trackcalc.soil.bekker_pressure`
     (eq. 2.1) and :func:`trackcalc.soil.shear_stress_development` of the
-    Coulomb limit (eqs. 2.11 or 4.1 with 2.6 or 4.2) and moves the lines with
+    Coulomb limit (:meth:`shear_law`: eqs. 2.11 or 4.1 with 2.6 or 4.2, the
+    :class:`~trackcalc.models.case.ShearLaw` a case uses) and moves the lines with
     ``set_ydata``.  A slider the user has not moved keeps its exact starting
     value (the browser's rounding to the step is not a move,
     :class:`~trackcalc.ui.widgets.ValueSlider`).  A setting those laws
@@ -196,7 +190,7 @@ class SoilCurveExplorer(_Explorer):
         self.j = np.linspace(0.0, 1.05 * j_max, 121)
         self.start_values = {s[0]: float(soil[s[0]]) for s in self.specs}
         self.values = dict(self.start_values)
-        width = _label_width([f"{label} [{unit}]" for _k, label, unit, *_ in self.specs])
+        width = label_width([f"{label} [{unit}]" for _k, label, unit, *_ in self.specs])
         self.controls = {}
         for key, label, unit, to_si_scale, step, fmt, lo, hi in self.specs:
             v = self.values[key] / to_si_scale
@@ -209,18 +203,18 @@ class SoilCurveExplorer(_Explorer):
             slider.continuous_update = continuous_update
         self.status = widgets.HTML()
         self.status.add_class("trackcalc-status")
-        self.reset_button = _button("Reset", "trackcalc-reset",
+        self.reset_button = button("Reset", "trackcalc-reset",
                                     "Set every slider back to its start")
         self.export_path = widgets.Text(
             value=export_name, description="export as",
             tooltip="File name (or path) without suffix; an existing file is never replaced",
             style={"description_width": "5.5em"}, layout=widgets.Layout(width="24em"))
         self.export_path.add_class("trackcalc-export-name")
-        self.export_toml_button = _button(
+        self.export_toml_button = button(
             "Export case file (TOML)", "trackcalc-export-toml",
             "Write a case file with this soil (the case's vehicle, track and run)",
             icon="file-text-o")
-        self.export_button = _button(
+        self.export_button = button(
             "Export to Excel", "trackcalc-export",
             "Write the calculation workbook of the case with this soil", icon="file-excel-o")
         self._start_machinery(export_name)
@@ -257,18 +251,29 @@ class SoilCurveExplorer(_Explorer):
             if the soil laws reject the parameters.
         """
         v = self.values if values is None else values
-        c_key, a_key = SURFACES[self.surface]
         sink = {b: bekker_pressure(self.z, v["k_c"], v["k_phi"], v["n"], b) for b in self.widths}
-        limit = (rubber_friction_limit if self.surface == "rubber"
-                 else mohr_coulomb_shear_strength)
-        shear = {p: shear_stress_development(limit(p, v[c_key], v[a_key]), self.j, v["K"])
+        law = self.shear_law(v)
+        shear = {p: shear_stress_development(law.strength(p), self.j, v["K"])
                  for p in self.pressures}
         return sink, shear
+
+    def shear_law(self, values=None) -> ShearLaw:
+        """The Coulomb line of the surface at a set of parameters (default :attr:`values`).
+
+        Returns
+        -------
+        ShearLaw
+            eq. 4.1 (``c_a``, ``delta``) for the rubber plate, eq. 2.11
+            (``c``, ``phi``) for steel grousers, as a case with that
+            ``[track] shear`` would use it [-]
+        """
+        v = self.values if values is None else values
+        keys = SURFACES[self.surface]
+        return ShearLaw(SURFACE_SHEAR[self.surface], v[keys[0]], v[keys[1]], keys)
 
     def rmse(self, values=None):
         """RMSE of the curves against the records: (sinkage, shear) [Pa], NaN without records."""
         v = self.values if values is None else values
-        c_key, a_key = SURFACES[self.surface]
         out = [np.nan, np.nan]
         if self.sinkage_records is not None:
             r = self.sinkage_records
@@ -276,9 +281,7 @@ class SoilCurveExplorer(_Explorer):
             out[0] = float(np.sqrt(np.mean((r.pressure - model) ** 2)))
         if self.shear_records is not None:
             r = self.shear_records
-            limit = (rubber_friction_limit if self.surface == "rubber"
-                     else mohr_coulomb_shear_strength)
-            model = shear_stress_development(limit(r.normal_pressure, v[c_key], v[a_key]),
+            model = shear_stress_development(self.shear_law(v).strength(r.normal_pressure),
                                              r.displacement, v["K"])
             out[1] = float(np.sqrt(np.mean((r.shear_stress - model) ** 2)))
         return tuple(out)
@@ -370,7 +373,7 @@ class SoilCurveExplorer(_Explorer):
         except (TrackcalcError, OSError) as exc:
             self._export_failed(exc)
             return None
-        self._exported(out, _MIME_TOML, "the case file")
+        self._exported(out, MIME_TOML, "the case file")
         return out
 
     def export(self, path=None):
@@ -388,7 +391,7 @@ class SoilCurveExplorer(_Explorer):
         except (TrackcalcError, OSError) as exc:
             self._export_failed(exc)
             return None
-        self._exported(out, _MIME_XLSX, "the workbook")
+        self._exported(out, MIME_XLSX, "the workbook")
         return out
 
     def close(self) -> None:
@@ -426,7 +429,7 @@ class SoilCurveExplorer(_Explorer):
 
     def _build_figure(self):
         sink, shear = self.curves()
-        self._live = _LiveFigure((10.0, 4.0), "soil")
+        self._live = LiveFigure((10.0, 4.0), "soil")
         self.figure = self._live.figure
         axes = [self.figure.add_subplot(1, 2, k) for k in (1, 2)]
         # fixed margins, not a layout engine, which would be recomputed on every redraw
