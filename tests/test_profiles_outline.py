@@ -6,7 +6,6 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from trackcalc.equations.contact import graded_rule
 from trackcalc.equations.profiles import (
     _circular_arc,
     flexible_outline,
@@ -14,6 +13,7 @@ from trackcalc.equations.profiles import (
     rigid_outline,
     rigid_profile,
 )
+from trackcalc.equations.quadrature import graded_rule
 
 R, LW = 0.3, 1.2  # the default case's wheel radius and spacing [m]
 RULE = graded_rule(4, 0.7, both=True)
