@@ -58,6 +58,7 @@ def test_soil_shear_from_a_case_file_is_the_same_case(case_file):
                                     'sinkage = "equilibrium"\nshear = "soil"')])
     case = parse_case(tomllib.loads(path.read_text("utf-8")), origin=str(path))
     assert case.track.shear == "soil"
+    # the case file's own numbers, parsed and passed on without arithmetic: exact
     assert case.shear_law == (case.shear_law.law, 2590.0, 31.1, ("c", "phi"))
     assert case.shear_law.law == "soil"
 
@@ -82,6 +83,8 @@ def test_soil_shear_changes_with_c_and_phi_and_not_with_c_a():
     case = default_case().replace(track__shear="soil")
     i = np.array([0.2])
     base = MODELS["trapezoidal"](case, i)["tractive_effort"][0]
+    # exact: with shear = "soil" c_a enters no operation, so the same code runs on the same
+    # numbers in this process, and bit equality is what shows that c_a is not used
     assert MODELS["trapezoidal"](case.replace(soil__c_a="9 kPa"), i)["tractive_effort"][0] == base
     assert MODELS["trapezoidal"](case.replace(soil__c="5 kPa"), i)["tractive_effort"][0] > base
     assert MODELS["trapezoidal"](case.replace(soil__phi=20.0), i)["tractive_effort"][0] < base
@@ -117,6 +120,7 @@ def test_shear_choice_outside_its_list_names_the_choices():
 def test_rubber_is_the_default_and_the_shear_law_is_c_a_delta():
     case = default_case()
     assert case.track.shear == "rubber"
+    # the default case's c_a and delta, passed on without arithmetic: exact
     assert track_shear(case.soil, case.track) == ("rubber", 2690.0, 29.9, ("c_a", "delta"))
     assert "shear" not in case.summary()
     assert "shear = soil" in case.replace(track__shear="soil").summary()
@@ -124,7 +128,9 @@ def test_rubber_is_the_default_and_the_shear_law_is_c_a_delta():
 
 # Values of the default case's sweep computed by the code before the shear law and the
 # internal-resistance rule existed (commit 4c69cb7): (model, slip, tractive effort [N],
-# drawbar pull [N], tractive efficiency [-]).  The choices must leave them bit-identical.
+# drawbar pull [N], tractive efficiency [-]).  The choices must leave them unchanged: to
+# 1e-12 relative, since another processor (AVX2 against AVX-512) rounds numpy's exp, pow and
+# sums differently in the last bits (15914.723369354735 against ...731 for rigid at 0.15).
 BEFORE = [
     ('uniform', 0.025, 8209.26865847007, 7943.784002747825, 0.9434688673135191),
     ('uniform', 0.15, 15136.7775796907, 14663.467656331837, 0.8234214608930486),
@@ -148,9 +154,10 @@ def test_rubber_and_fraction_results_are_unchanged(explicit):
         case = case.replace(track__shear="rubber", track__internal_resistance_rule="fraction")
     df = sweep(case, MODEL_NAMES)
     for model, slip, Ft, Fh, eta in BEFORE:
-        row = df[(df["model"] == model) & (df["slip"] == slip)].iloc[0]
-        assert (row["tractive_effort_N"], row["drawbar_pull_N"],
-                row["tractive_efficiency"]) == (Ft, Fh, eta), (model, slip)
+        row = df[(df["model"] == model) & np.isclose(df["slip"], slip, rtol=1e-12, atol=0)]
+        assert len(row) == 1, (model, slip)
+        got = row.iloc[0][["tractive_effort_N", "drawbar_pull_N", "tractive_efficiency"]]
+        assert got.tolist() == pytest.approx([Ft, Fh, eta], rel=1e-12), (model, slip)
 
 
 # --------------------------------------------------------------------------- Wong's R_in
@@ -209,6 +216,7 @@ def test_the_new_keys_round_trip_through_the_case_tables():
     case = default_case().replace(track__shear="soil", track__internal_resistance_rule="wong",
                                   vehicle__speed="12 km/h")
     back = parse_case(case.to_dict())
+    # to_dict hands over the floats themselves and parse_case keeps them: exact
     assert (back.soil, back.vehicle, back.track) == (case.soil, case.vehicle, case.track)
     assert "speed" not in default_case().to_dict()["vehicle"]  # optional, left out when unset
 

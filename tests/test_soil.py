@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from trackcalc import InputError
@@ -83,6 +83,9 @@ def test_bekker_sinkage_inverts_written_out():
     width=st.floats(0.05, 1.0),
 )
 def test_bekker_round_trip(z, n, k_c, k_phi, width):
+    # a negative k_c is allowed, but only with a positive modulus k_c/width + k_phi: the
+    # laws refuse the rest (test_non_positive_combined_modulus), so it is no round trip
+    assume(k_c / width + k_phi > 0.0)
     p = bekker_pressure(z, k_c, k_phi, n, width)
     # z = (p/k)^(1/n) amplifies the ulp-level error of p by 1/n
     assert float(bekker_sinkage(p, k_c, k_phi, n, width)) == pytest.approx(z, rel=16 * EPS / n)
@@ -105,7 +108,10 @@ def test_bekker_shapes_and_broadcasting():
     p = bekker_pressure(z, k_c, k_phi, n, widths)
     assert p.shape == (3, 5)
     for r, b in enumerate(widths.ravel()):
-        np.testing.assert_array_equal(p[r], bekker_pressure(z, k_c, k_phi, n, b))
+        # a row of the broadcast call against a call of its own: the same formula, but numpy
+        # may take another SIMD loop for another shape, so round-off (1e-12 relative)
+        np.testing.assert_allclose(p[r], bekker_pressure(z, k_c, k_phi, n, b), rtol=1e-12,
+                                   atol=0)
     assert bekker_modulus(k_c, k_phi, widths).shape == (3, 1)
     assert bekker_sinkage(p, k_c, k_phi, n, widths).shape == (3, 5)
     np.testing.assert_allclose(bekker_sinkage(p, k_c, k_phi, n, widths),
@@ -195,7 +201,8 @@ def test_bekker_sinkage_derivative_shapes_and_checks():
 
 
 def test_unchecked_soil_laws_are_the_same_numbers():
-    # check=False skips the argument checks of a solver loop, not a bit of the result
+    # check=False skips the argument checks of a solver loop, not a bit of the result: the
+    # same code on the same arrays in one process, so bit equality is guaranteed (exact)
     n, k_c, k_phi = SANDY_LOAM_15
     z = np.linspace(0.0, 0.1, 7)
     p = bekker_pressure(z, k_c, k_phi, n, 0.4)
@@ -220,7 +227,8 @@ def test_coulomb_lines_table_4_1(water, p):
 
 
 def test_coulomb_limits():
-    # zero angle: pure adhesion; zero adhesion: pure friction, tan 45 deg = 1
+    # zero angle: pure adhesion; zero adhesion: pure friction, tan 45 deg = 1.  c + p tan 0
+    # is c + 0 (tan 0 = 0 exactly), so the adhesion comes back exact
     np.testing.assert_array_equal(rubber_friction_limit([0.0, 1e4, 1e6], 2.69e3, 0.0), 2.69e3)
     assert float(rubber_friction_limit(1e4, 0.0, 45.0)) == pytest.approx(1e4, rel=2 * EPS)
     assert float(mohr_coulomb_shear_strength(0.0, 2.59e3, 31.1)) == 2.59e3
@@ -271,8 +279,8 @@ def test_shear_development_limits():
     j = 1e-10 * K
     assert float(shear_stress_development(limit, j, K)) == pytest.approx(
         limit * 1e-10 * (1 - 0.5e-10), rel=4 * EPS)
-    # large displacement: the limit itself
-    assert float(shear_stress_development(limit, 1e3 * K, K)) == limit
+    # large displacement: the limit itself (expm1(-1000) is -1 to round-off)
+    assert float(shear_stress_development(limit, 1e3 * K, K)) == pytest.approx(limit, rel=2 * EPS)
 
 
 @SETTINGS

@@ -1,4 +1,12 @@
-"""Tests of trackcalc.widgets: slider changes, run without a kernel, update the plot in place."""
+"""Tests of trackcalc.ui.widgets: slider changes, run without a kernel, update the plot in place.
+
+Exact comparisons of floats here are of three kinds, each the same bits on any machine: a
+value passed on without arithmetic (a slider's start, a case file or workbook read back,
+every digit written); Python's own IEEE-754 arithmetic on a typed decimal (5.4 kPa is
+5400.0 Pa, not 5400.000000000001: the point of those tests); and the explorer's results
+against the same call (``sweep(case, models, slip)``, the explorer's own) in this process.
+Numbers computed along another path are compared to a stated tolerance.
+"""
 
 import asyncio
 import html
@@ -60,6 +68,7 @@ def test_starting_state(explorer):
     assert set(ex.sliders) == {s.name for s in SLIDERS}
     assert len(ex.slip) == DEFAULT_SLIP_POINTS
     assert ex.slip[0] == 0.0 and ex.slip[-1] == pytest.approx(0.6)
+    # the explorer's own call, sweep(case, models, slip), on the same case: bit-identical
     pd.testing.assert_frame_equal(ex.results, trackcalc.sweep(ex.case, MODELS, ex.slip))
     _assert_lines_show(ex, ex.results)
     assert "Starting case" in ex.status.value
@@ -88,7 +97,7 @@ def test_setting_c_a_updates_case_and_lines_in_place(explorer):
     assert ex.case.soil.k_phi == before.soil.k_phi
     assert ex.case.vehicle == before.vehicle and ex.case.track == before.track
     expected = trackcalc.sweep(ex.case, MODELS, ex.slip)
-    pd.testing.assert_frame_equal(ex.results, expected)
+    pd.testing.assert_frame_equal(ex.results, expected)  # the explorer's own call: exact
     _assert_lines_show(ex, expected)
     assert ex.figure is fig
     assert ex.figure.axes == axes
@@ -124,7 +133,7 @@ def test_invalid_combination_sets_status_and_keeps_plot(explorer):
     assert "Not updated" in ex.status.value
     assert "k_c/width + k_phi" in ex.status.value
     assert ex.case is valid_case and ex.results is valid_results
-    for k, y in shown.items():
+    for k, y in shown.items():  # not redrawn since the snapshot: the very same numbers
         np.testing.assert_array_equal(ex.lines[k].get_ydata(), y)
     ex.sliders["k_phi"].value = 1000.0  # valid again: the plot follows
     assert "Not updated" not in ex.status.value
@@ -137,11 +146,11 @@ def test_solver_error_is_shown_not_raised(explorer, monkeypatch):
         raise SolverError("no weight-transfer equilibrium at slip = 0.3")
 
     shown = _snapshot(explorer)
-    monkeypatch.setattr("trackcalc.widgets.sweep", failing_sweep)
+    monkeypatch.setattr("trackcalc.ui.widgets.sweep", failing_sweep)
     explorer.sliders["drawbar_height"].value = 0.9
     assert "no weight-transfer equilibrium at slip = 0.3" in explorer.status.value
     assert explorer.case is explorer.base_case
-    for k, y in shown.items():
+    for k, y in shown.items():  # not redrawn since the snapshot: the very same numbers
         np.testing.assert_array_equal(explorer.lines[k].get_ydata(), y)
 
 
@@ -149,7 +158,7 @@ def test_error_text_is_escaped(explorer, monkeypatch):
     def failing_sweep(*args, **kwargs):
         raise SolverError("x < 0 & <b>")
 
-    monkeypatch.setattr("trackcalc.widgets.sweep", failing_sweep)
+    monkeypatch.setattr("trackcalc.ui.widgets.sweep", failing_sweep)
     explorer.sliders["n"].value = 0.8
     assert "x &lt; 0 &amp; &lt;b&gt;" in explorer.status.value
 
@@ -161,7 +170,7 @@ def test_warnings_go_to_the_status(explorer, monkeypatch):
         warnings.warn("sinkage beyond the small-sinkage range", UserWarning, stacklevel=2)
         return real_sweep(*args, **kwargs)
 
-    monkeypatch.setattr("trackcalc.widgets.sweep", warning_sweep)
+    monkeypatch.setattr("trackcalc.ui.widgets.sweep", warning_sweep)
     explorer.sliders["c_a"].value = 3.0  # no warning escapes (pytest turns them into errors)
     assert "sinkage beyond the small-sinkage range" in explorer.status.value
     assert explorer.case.soil.c_a == pytest.approx(3000.0)
@@ -180,11 +189,13 @@ def test_slip_slider_moves_only_the_pressure_lines(explorer):
     assert ex.pressure_slip == pytest.approx(0.45)
     for model, line in ex.pressure_lines.items():
         x, p = pressure_line_data(ex.case, model, 0.45)
-        np.testing.assert_array_equal(line.get_xdata(), x)
+        # the explorer hands contact_line_data the profile it solved: another path than
+        # pressure_line_data's own, so round-off (positions of about 1 m, some exactly 0)
+        np.testing.assert_allclose(line.get_xdata(), x, rtol=1e-12, atol=1e-12)
         np.testing.assert_allclose(line.get_ydata(), p, rtol=1e-12, atol=1e-12)
     assert "45.0 % slip" in ex.pressure_ax.get_title()
     assert ex.results is results
-    for k, y in shown.items():
+    for k, y in shown.items():  # not redrawn since the snapshot: the very same numbers
         np.testing.assert_array_equal(ex.lines[k].get_ydata(), y)
 
 
@@ -194,9 +205,11 @@ def test_parameter_change_redraws_pressure_at_chosen_slip(explorer):
     ex.sliders["drawbar_height"].value = 2.5  # the trapezoid becomes a rear triangle
     x, p = pressure_line_data(ex.case, "trapezoidal", 0.1)
     line = ex.pressure_lines["trapezoidal"]
-    np.testing.assert_array_equal(line.get_xdata(), x)
-    np.testing.assert_array_equal(line.get_ydata(), p)
-    assert line.get_ydata()[0] == 0.0
+    # another path than the explorer's (which passes its solved profile): round-off, on
+    # positions of about 1 m and pressures of about 10 kPa, some exactly 0
+    np.testing.assert_allclose(line.get_xdata(), x, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(line.get_ydata(), p, rtol=1e-12, atol=1e-12)
+    assert line.get_ydata()[0] == 0.0  # the unloaded front: a zero by construction
     assert ex.pressure_ax.get_ylim()[1] > np.max(p)
 
 
@@ -317,12 +330,13 @@ def test_tilt_slider_and_auto_checkbox(rigid_explorer):
     ex.sliders["tilt"].value = 1.5
     assert ex.case.track.tilt == pytest.approx(1.5)
     expected = trackcalc.sweep(trackcalc.default_case().replace(track__tilt=1.5), RIGID, SLIPS)
-    pd.testing.assert_frame_equal(ex.results, expected)
+    pd.testing.assert_frame_equal(ex.results, expected)  # the explorer's own call: exact
     assert np.allclose(ex.results.loc[ex.results.model == "rigid", "tilt_deg"], 1.5)
     assert "tilt angle β auto → 1.50 deg" in ex.status.value
     _assert_panels_show(ex)
     ex.tilt_auto.value = True  # back to the weight transfer
     assert ex.sliders["tilt"].disabled and ex.case.track.tilt is None
+    # the explorer's own call on the starting case: exact
     pd.testing.assert_frame_equal(ex.results, trackcalc.sweep(ex.base_case, RIGID, SLIPS))
 
 
@@ -345,6 +359,7 @@ def test_sinkage_toggle_reports_the_vertical_residual(rigid_explorer):
     ex = rigid_explorer
     ex.choices["sinkage"].value = "chapter"
     assert ex.case.track.sinkage == "chapter"
+    # the explorer's own call: exact
     pd.testing.assert_frame_equal(ex.results, trackcalc.sweep(ex.case, RIGID, SLIPS))
     assert "sinkage equilibrium → chapter" in ex.status.value
     assert "out of balance" in ex.status.value
@@ -375,7 +390,7 @@ def test_slip_slider_moves_the_shape_and_the_panels(flexible_explorer):
     artists = dict(ex.shape_artists)
     ex.slip_slider.value = 45.0
     assert ex.results is results
-    for k, y in shown.items():
+    for k, y in shown.items():  # the slip slider does not touch the curves: the same numbers
         np.testing.assert_array_equal(ex.lines[k].get_ydata(), y)
     assert dict(ex.shape_artists) == artists
     assert "45.0 % slip" in ex.shape_artists.axes["true"].get_title()
@@ -401,9 +416,13 @@ def test_a_real_solver_failure_is_shown(flexible_explorer):
     ex.tilt_auto.value = False
     assert "Not updated" in ex.status.value and "no equilibrium" in ex.status.value
     assert ex.case is ex.base_case
+    # the first move (tilt still auto) redrew the starting case, the shape from the sweep's
+    # state rather than a solve of its own as when the panel was built: the same numbers to
+    # round-off, not to the bit (0.286652811958365 against ...506 on an AVX2 machine)
     for k, y in shown.items():
-        np.testing.assert_array_equal(ex.lines[k].get_ydata(), y)
-    assert ex.shape_artists["true", "front_wheel"].center == centre
+        np.testing.assert_allclose(ex.lines[k].get_ydata(), y, rtol=1e-12, atol=1e-12)
+    assert ex.shape_artists["true", "front_wheel"].center == pytest.approx(centre, rel=1e-12,
+                                                                            abs=1e-12)
     ex.tilt_auto.value = True  # valid again
     assert "Not updated" not in ex.status.value
     assert ex.case.track.tilt is None
@@ -415,7 +434,7 @@ def test_panel_solver_error_is_shown_not_raised(flexible_explorer, monkeypatch):
     def failing_profile(*args, **kwargs):
         raise SolverError("flexible track: no equilibrium found at slip = 0.45")
 
-    monkeypatch.setattr("trackcalc.widgets.contact_profile", failing_profile)
+    monkeypatch.setattr("trackcalc.ui.widgets.contact_profile", failing_profile)
     ex.sliders["c_a"].value = 3.0  # the sweep works, the panels do not: nothing changes
     assert "slip = 0.45" in ex.status.value
     assert ex.case is ex.base_case
@@ -440,7 +459,7 @@ def test_unexpected_errors_do_not_escape_a_callback(rigid_explorer, monkeypatch)
     def broken(*args, **kwargs):
         raise ZeroDivisionError("a bug")
 
-    monkeypatch.setattr("trackcalc.widgets.track_shape_data", broken)
+    monkeypatch.setattr("trackcalc.ui.widgets.track_shape_data", broken)
     rigid_explorer.sliders["c_a"].value = 3.0
     assert "unexpected ZeroDivisionError: a bug" in rigid_explorer.status.value
     rigid_explorer.slip_slider.value = 30.0
@@ -473,12 +492,12 @@ def test_rigid_shape_panel_without_wheels(rigid_explorer):
 
 def test_continuous_update_from_the_measured_cost(monkeypatch):
     case = trackcalc.default_case()
-    monkeypatch.setattr("trackcalc.widgets.CONTINUOUS_UPDATE_BUDGET_S", 0.0)
+    monkeypatch.setattr("trackcalc.ui.widgets.CONTINUOUS_UPDATE_BUDGET_S", 0.0)
     ex = ModelExplorer(case, "uniform", slip=SLIPS)
     assert ex.update_cost_s > 0.0 and not ex.continuous_update
     assert not ex.sliders["c_a"].continuous_update and not ex.slip_slider.continuous_update
     ex.close()
-    monkeypatch.setattr("trackcalc.widgets.CONTINUOUS_UPDATE_BUDGET_S", float("inf"))
+    monkeypatch.setattr("trackcalc.ui.widgets.CONTINUOUS_UPDATE_BUDGET_S", float("inf"))
     ex = ModelExplorer(case, "uniform", slip=SLIPS)
     assert ex.continuous_update and ex.sliders["c_a"].continuous_update
     ex.close()
@@ -496,15 +515,16 @@ def test_unknown_options(kwargs, match):
 
 
 def test_export_button_writes_the_current_state(explorer, tmp_path):
-    import trackcalc.excel as excel
+    from trackcalc.iotools.workbook_reader import read_case_from_workbook
 
     explorer.sliders["c_a"].value = 1.8  # kPa
     target = tmp_path / "state.xlsx"
     explorer.export_path.value = str(target)
     explorer.export_button.click()
     assert target.exists() and "Wrote" in explorer.export_status.value
-    back = excel.read_case_from_workbook(target)
+    back = read_case_from_workbook(target)
     assert back.soil.c_a == pytest.approx(1800.0, rel=1e-12)
+    # the workbook keeps every digit of each input and reads it back: exact
     assert back.soil == explorer.case.soil and back.vehicle == explorer.case.vehicle
 
 
@@ -785,6 +805,7 @@ def test_soil_explorer_echo_changes_nothing(tmp_path):
     try:
         status, rmse = ex.status.value, ex.rmse()
         _echo_soil(ex)
+        # the echo is no move: the same values, and rmse() the same code on them (exact)
         assert ex.values == soil and ex.rmse() == rmse and ex.status.value == status
         assert "Starting values" in status
     finally:
@@ -854,7 +875,7 @@ def test_soil_shear_sliders_act_on_c_and_phi():
         assert ex.case.soil.c == pytest.approx(4000.0, rel=1e-15)
         assert ex.case.soil.c_a == before.soil.c_a and ex.case.track.shear == "soil"
         expected = trackcalc.sweep(ex.case, MODELS, ex.slip)
-        pd.testing.assert_frame_equal(ex.results, expected)
+        pd.testing.assert_frame_equal(ex.results, expected)  # the explorer's own call: exact
         assert not np.allclose(expected["tractive_effort_N"],
                                trackcalc.sweep(before, MODELS, ex.slip)["tractive_effort_N"])
         _assert_lines_show(ex, expected)
