@@ -134,7 +134,9 @@ def assert_identical(a, b):
     np.testing.assert_array_equal(a.ok, b.ok)
     assert a.errors == b.errors
     assert set(a.columns) == set(b.columns)
-    for name in a.columns:  # bit for bit, NaN in the same places
+    # bit for bit, NaN in the same places: batch_sweep solves the same blocks of sets
+    # however an executor cuts the batch (models/batch.py), the same code on the same arrays
+    for name in a.columns:
         assert np.array_equal(a.columns[name], b.columns[name], equal_nan=True), name
 
 

@@ -122,6 +122,7 @@ def test_comparison_points_residuals_and_per_track_records():
     # per-track records are vehicle totals in the comparison: the uniform model
     # reproduces its own noise-free records
     np.testing.assert_allclose(pts["uniform_residual_N"], 0.0, atol=1e-6)
+    # the residual is this very subtraction of the two columns: exact
     np.testing.assert_array_equal(pts["trapezoidal_residual_N"],
                                   pts["measured_N"] - pts["trapezoidal_N"])
     assert set(pts["weight_N"]) == {24e3, 30e3}
@@ -150,7 +151,7 @@ def test_noise_free_records_give_back_the_truth(model):
     assert fit.fit["K"] == pytest.approx(0.040, rel=1e-6)
     assert fit.fit["internal_loss"] == pytest.approx(0.05, rel=1e-6)
     assert fit.fit.rmse < 1e-3  # N, on forces of ~15 kN
-    assert fit.case.soil.K == fit.fit["K"]
+    assert fit.case.soil.K == fit.fit["K"]  # the estimate itself, copied into the case
     assert fit.estimates() == {"soil.K": fit.fit["K"], "track.internal_loss":
                                fit.fit["internal_loss"]}
 
@@ -222,6 +223,7 @@ def test_a_key_the_records_do_not_see_is_flagged():
     fit, msgs = with_warnings(calibrate_traction, default_case(), rec, "uniform",
                               "K,internal_loss")
     assert any("do not depend on track.internal_loss" in m for m in msgs), msgs
+    # the start value, left as it was (no step is taken along it): exact
     assert fit.fit["internal_loss"] == default_case().track.internal_loss
 
 

@@ -151,7 +151,7 @@ def test_shear_displacement_flat_and_curved():
     x = np.linspace(0.0, 1.5, 7)
     # flat track: j = i x (eq. 4.7)
     np.testing.assert_allclose(shear_displacement(x, x, 0.2), 0.2 * x, rtol=8 * EPS, atol=1e-16)
-    # pure slip (i = 1): j = l; locked (i = 0) on a flat track: j = 0 exactly
+    # pure slip (i = 1): j = l - 0 x = l; locked (i = 0) on a flat track: j = 0, both exactly
     np.testing.assert_array_equal(shear_displacement(2 * x, x, 1.0), 2 * x)
     np.testing.assert_array_equal(shear_displacement(x, x, 0.0), 0.0)
     # arc of a wheel of radius r from the bottom: l = r a, x = r sin a (eqs. 4.26-4.28)

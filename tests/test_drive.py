@@ -21,6 +21,7 @@ def test_drive_limit_euler_eytelwein(T0, mu):
     # exp(x) - 1 written naively loses ~eps/x relative for small mu pi
     rel = 4 * EPS * (1 + 1 / (mu * math.pi))
     assert float(friction_drive_limit(T0, mu)) == pytest.approx(expected, rel=rel, abs=0)
+    # 180 deg is the default wrap: the same call, exact
     assert float(friction_drive_limit(T0, mu, 180.0)) == float(friction_drive_limit(T0, mu))
 
 

@@ -407,6 +407,7 @@ def test_fit_result_access_predict_and_band():
     with pytest.raises(KeyError, match="'c_a' is not a parameter of this fit"):
         fit["c_a"]
     zz = np.linspace(0.01, 0.08, 5)
+    # predict calls bekker_pressure with the estimates on the same arrays: exact
     np.testing.assert_array_equal(
         fit.predict(zz, 0.1), bekker_pressure(zz, fit["k_c"], fit["k_phi"], fit["n"], 0.1))
     lo, hi = fit.band(zz, 0.1)
@@ -440,9 +441,11 @@ def test_shapes_and_scalars():
 @given(p=st.floats(0, 1e6), c=st.floats(0, 1e5), angle=st.floats(0, 89.9))
 def test_coulomb_line_is_the_soil_laws_in_their_range(p, c, angle):
     # the fits evaluate the line themselves only so that they can report a
-    # negative intercept; inside the physical range it is the soil.py law
-    assert coulomb_line(p, c, angle) == mohr_coulomb_shear_strength(p, c, angle)
-    assert coulomb_line(p, c, angle) == rubber_friction_limit(p, c, angle)
+    # negative intercept; inside the physical range it is the soil.py law: the same
+    # c + p tan(phi) written twice, so equal to round-off (0 stays an exact 0)
+    line = coulomb_line(p, c, angle)
+    assert line == pytest.approx(float(mohr_coulomb_shear_strength(p, c, angle)), rel=1e-12)
+    assert line == pytest.approx(float(rubber_friction_limit(p, c, angle)), rel=1e-12)
 
 
 @settings(max_examples=30, deadline=None)
@@ -525,7 +528,7 @@ def test_explorer_keeps_the_last_valid_curves_on_a_bad_setting(explorer_soil):
         before = {b: line.get_ydata().copy() for b, line in ex.sinkage_lines.items()}
         ex.sliders["k_c"].value = 0.0  # k_c/b + k_phi = 0: Bekker's law rejects it
         assert "Not updated" in ex.status.value and "must be &gt; 0" in ex.status.value
-        for b, line in ex.sinkage_lines.items():
+        for b, line in ex.sinkage_lines.items():  # not redrawn: the very same numbers
             np.testing.assert_array_equal(line.get_ydata(), before[b])
         assert ex.values["k_c"] == 5.27e3
     finally:

@@ -315,6 +315,7 @@ def test_exit_angle_karafiath_continuous_and_shapes():
     assert out.shape == e.shape
     assert np.max(np.abs(np.diff(out))) <= 0.5 * 0.01 + 1e-12
     assert np.all((out >= 0) & (out <= 10))
+    # 0 and 10 are set; 10 - (30 - 20)/2 is arithmetic on whole numbers: all exact
     assert exit_angle_karafiath([[5.0, 20.0], [45.0, 9.0]]).tolist() == [[0.0, 5.0], [10.0, 0.0]]
 
 

@@ -133,6 +133,7 @@ def test_a_european_csv_is_read_like_the_original(tmp_path):
     plain.write_text(_sinkage_text(), encoding="utf-8")
     euro.write_text(_sinkage_text(";", ","), encoding="utf-8")
     a, b = read_sinkage_csv(plain), read_sinkage_csv(euro)
+    # the same decimal digits, parsed: the same floats, exactly
     np.testing.assert_array_equal(a.sinkage, b.sinkage)
     np.testing.assert_array_equal(a.pressure, b.pressure)
 

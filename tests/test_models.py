@@ -219,6 +219,7 @@ def test_zero_slip(case, model):
     df = sweep(case, model, [0.0])
     assert df["tractive_effort_N"].iloc[0] == 0.0
     assert df["tractive_efficiency"].iloc[0] == 0.0
+    # F_t = 0 and R_i = 0.03 x 0 = 0, so F_h = 0 - (R_e + 0) = -R_e exactly
     assert df["drawbar_pull_N"].iloc[0] == -df["external_resistance_N"].iloc[0] < 0
 
 

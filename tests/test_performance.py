@@ -1,4 +1,9 @@
-"""Tests of trackcalc.performance: eqs. 4.33-4.35 and the net traction ratio."""
+"""Tests of trackcalc.equations.performance: eqs. 4.33-4.35 and the net traction ratio.
+
+The exact comparisons below are of one subtraction or division of whole numbers of newtons
+whose result is a binary number (8800, 0.5, 0.25): IEEE 754 rounds these the same on
+every machine.  The zeros of the efficiency are set, not computed.
+"""
 
 import warnings
 
@@ -19,7 +24,7 @@ EPS = np.finfo(float).eps
 
 
 def test_drawbar_pull_eq_4_33():
-    # F_h = F_t - (R_e + R_i)
+    # F_h = F_t - (R_e + R_i): whole newtons, so exact
     assert float(drawbar_pull(10e3, 1.2e3)) == 8.8e3
     Ft = np.array([0.0, 5e3, 16e3])
     np.testing.assert_array_equal(drawbar_pull(Ft, 40.0), Ft - 40.0)
@@ -56,7 +61,9 @@ def test_efficiency_eq_4_35(Fh, Ft, i):
 def test_efficiency_zero_where_no_pull():
     Fh = np.array([-50.0, 0.0, -1e-12, 2e3])
     Ft = np.array([100.0, 100.0, 100.0, 4e3])
-    np.testing.assert_array_equal(tractive_efficiency(Fh, Ft, 0.2), [0.0, 0.0, 0.0, 0.4])
+    # zeros by construction (atol=0 keeps them exact), 0.5 x 0.8 to round-off
+    np.testing.assert_allclose(tractive_efficiency(Fh, Ft, 0.2), [0.0, 0.0, 0.0, 0.4],
+                               rtol=4 * EPS, atol=0)
     # full slip: no travel, no useful power
     assert float(tractive_efficiency(2e3, 4e3, 1.0)) == 0.0
 

@@ -77,6 +77,7 @@ def test_sobol_bars_and_whiskers_are_the_indices(indices):
     fig, ax, art = plot_sobol(indices)
     t = indices.table
     assert art["keys"] == t["name"].tolist()
+    # the bars are drawn with the table's numbers as their widths: exact
     np.testing.assert_array_equal([b.get_width() for b in art["ST"]], t["ST"])
     np.testing.assert_array_equal([b.get_width() for b in art["S1"]], t["S1"])
     segments = art["ST_whiskers"].lines[2][0].get_segments()

@@ -158,7 +158,8 @@ def test_trapezoid_bad_length():
 
 
 def test_trapezoid_unchecked_is_the_same_numbers():
-    # check=False skips the checks of a solver loop, not a bit of the result
+    # check=False skips the checks of a solver loop, not a bit of the result: the same code
+    # on the same arrays in one process, so bit equality is guaranteed (exact)
     x_cp = np.linspace(L / 3, 2 * L / 3, 7)
     for a, b in zip(trapezoid_end_pressures(2e4, x_cp, L, check=False),
                     trapezoid_end_pressures(2e4, x_cp, L), strict=True):
@@ -171,7 +172,9 @@ def test_trapezoid_end_pressures_derivative_closed_form():
     d1, d2 = trapezoid_end_pressures_derivative(pbar, L)
     assert float(d1) == pytest.approx(-6 * pbar / L, rel=2 * EPS)
     assert float(d2) == pytest.approx(6 * pbar / L, rel=2 * EPS)
-    assert float(d1 + d2) == 0.0  # the mean pressure does not move (eq. 4.4)
+    # the mean pressure does not move (eq. 4.4): d2 is -d1 with the same rounding, so the
+    # sum is an exact zero
+    assert float(d1 + d2) == 0.0
     pbar = np.array([[1e4], [2e4]])
     d1, d2 = trapezoid_end_pressures_derivative(pbar, np.array([1.0, 1.5, 3.0]))
     assert d1.shape == d2.shape == (2, 3)
@@ -196,7 +199,7 @@ def test_linear_contact_is_the_trapezoid_in_the_middle_third(u):
     lc = linear_contact(W, B, L, u * L)
     assert isinstance(lc, LinearContact)
     p1, p2 = trapezoid_end_pressures(pbar, u * L, L)
-    assert float(lc.start) == 0.0 and float(lc.length) == L
+    assert float(lc.start) == 0.0 and float(lc.length) == L  # the whole track, as given: exact
     assert float(lc.p_start) == pytest.approx(float(p1), rel=8 * EPS)
     assert float(lc.p_end) == pytest.approx(float(p2), rel=8 * EPS)
 

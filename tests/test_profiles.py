@@ -536,7 +536,9 @@ def test_exit_rules_through_the_profile():
     ka = flexible_profile(zf, zr, R_WHEEL, SPACING, rule_for(0.7), "karafiath").info
     a1r = float(ka["entry_angle_rear_deg"][0])
     assert float(ka["exit_angle_front_deg"][0]) == pytest.approx(10 - (30 - a1f) / 2, rel=1e-14)
-    assert float(ka["exit_angle_rear_deg"][0]) == (0.0 if a1r <= 10 else 10 - (30 - a1r) / 2)
+    # 0 by construction below 10 deg; above, the rule on the angle the code converted
+    assert float(ka["exit_angle_rear_deg"][0]) == pytest.approx(
+        0.0 if a1r <= 10 else 10 - (30 - a1r) / 2, rel=1e-14)
     with pytest.raises(InputError, match="exit_rule = 'thirds' is not one of"):
         flexible_profile(zf, zr, R_WHEEL, SPACING, rule_for(0.7), "thirds")
 
@@ -647,11 +649,13 @@ def test_flexible_batch_shapes():
     prof = flexible_profile(zf, zr, R_WHEEL, SPACING, rule)
     m = rule[0].size
     assert prof.l.shape == (3, 4 * m) and prof.info["contact_length"].shape == (3,)
-    # each row is the profile of its own sinkages
+    # each row is the profile of its own sinkages: the same formulas on arrays of another
+    # shape, which numpy may round differently in the last bit (SIMD loops), so 1e-12;
+    # atol for the nodes at the surface and the arc's start, exactly 0 [m]
     for k in range(3):
         one = flexible_profile(zf[k:k + 1], zr[k:k + 1], R_WHEEL, SPACING, rule)
-        np.testing.assert_array_equal(prof.z[k], one.z[0])
-        np.testing.assert_array_equal(prof.l[k], one.l[0])
+        np.testing.assert_allclose(prof.z[k], one.z[0], rtol=1e-12, atol=1e-15)
+        np.testing.assert_allclose(prof.l[k], one.l[0], rtol=1e-12, atol=1e-15)
 
 
 # ------------------------------------------------------------ the rigid track with tilt
@@ -677,7 +681,9 @@ def test_rigid_level_uniform_sinkage_is_wong(n, slip):
     # (slip 1) to 2e-13 relative (measured): 1e-12
     assert float(f.thrust[0]) == pytest.approx(wong_uniform(L_RIGID, slip, W), rel=1e-12)
     assert float(f.vertical[0]) == pytest.approx(W, rel=1e-13)
-    assert float(f.resistance[0]) == 0.0  # level: the pressure has no horizontal part
+    # level: the pressure has no horizontal part (sin 0 = 0, an exact zero), and the rear
+    # sinks z0 + L sin 0 = z0 exactly
+    assert float(f.resistance[0]) == 0.0
     assert float(prof.info["rear_sinkage"][0]) == z0
 
 
@@ -692,7 +698,7 @@ def test_rigid_profile_geometry(zf, beta_deg):
     np.testing.assert_allclose(x, arc * math.cos(beta), rtol=1e-15, atol=0)
     # z is formed as z_f + u sin(beta) or arc sin(beta): a few ulp of 0.13 m
     np.testing.assert_allclose(z, zf + (u0 + arc) * math.sin(beta), rtol=0, atol=1e-16)
-    assert np.all(prof.theta == beta) and np.min(z) >= 0
+    assert np.all(prof.theta == beta) and np.min(z) >= 0  # beta itself, passed on: exact
     assert prof.w[0].sum() == pytest.approx(contact, rel=1e-14)
     assert float(prof.info["contact_length"][0]) == pytest.approx(contact, rel=1e-14)
     assert float(prof.x_origin[0]) == pytest.approx(u0 * math.cos(beta), rel=1e-14, abs=1e-300)

@@ -194,7 +194,8 @@ def test_compaction_derivative_limits_shapes_and_checks():
     assert compaction_resistance_derivative(z, k_c, k_phi, n, widths).shape == (2, 3)
     assert np.ndim(compaction_resistance_derivative(0.01, k_c, k_phi, n, B)) == 0
     for f in (compaction_resistance, compaction_resistance_derivative):
-        # check=False skips the checks of a solver loop, not a bit of the result
+        # check=False skips the checks of a solver loop, not a bit of the result: the same
+        # code on the same arrays in one process, so bit equality is guaranteed (exact)
         np.testing.assert_array_equal(f(z, k_c, k_phi, n, B, check=False),
                                       f(z, k_c, k_phi, n, B))
     with pytest.raises(InputError, match=r"^sinkage = "):

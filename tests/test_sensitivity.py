@@ -105,6 +105,8 @@ def test_oat_unused_key_has_zero_swing(case):
     oat = one_at_a_time(case, "uniform", SLIP, names=["K", "internal_loss"],
                         result="tractive_effort_N")
     row = oat.table.set_index("name").loc["track.internal_loss"]
+    # the loss does not enter the tractive effort: both ends are the same computation on the
+    # same numbers, so their difference is an exact zero
     assert row["swing"] == 0.0
     assert oat.table["name"].iloc[0] == "soil.K"
 
@@ -214,7 +216,7 @@ def test_sobol_unused_key_is_zero(case):
     c = with_uncertainty(case, {"soil.K": 0.003, "track.internal_loss": 0.01})
     s = sobol_indices(c, "uniform", SLIP, result="tractive_effort_N", n=64)
     t = s.table.set_index("name")
-    for col in ("S1", "ST", "ST_lo", "ST_hi"):
+    for col in ("S1", "ST", "ST_lo", "ST_hi"):  # differences of identical results: exact 0
         assert t.loc["track.internal_loss", col] == 0.0
     # the only key that acts: its indices are one, within the estimator's interval
     assert t.loc["soil.K", "ST_lo"] <= 1.0 <= t.loc["soil.K", "ST_hi"]
@@ -225,6 +227,7 @@ def test_sobol_is_reproducible(case):
     a = sobol_indices(case, "uniform", 0.2, names="K, c_a, delta", n=64, seed=5)
     b = sobol_indices(case, "uniform", 0.2, names="K, c_a, delta", n=64, seed=5)
     c = sobol_indices(case, "uniform", 0.2, names="K, c_a, delta", n=64, seed=6)
+    # the same seed, the same code on the same points in one process: bit-identical
     for name in ("first_order", "total_order", "first_interval", "total_interval"):
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
     assert not np.array_equal(a.first_order, c.first_order)
@@ -235,6 +238,8 @@ def test_sobol_executor_gives_the_serial_result(case):
     with concurrent.futures.ThreadPoolExecutor(2) as pool:
         pooled = sobol_indices(case, "uniform", [0.1, 0.3], names="K, c_a", n=32,
                                executor=pool)
+    # batch_sweep solves the same blocks of sets whatever the executor (models/batch.py):
+    # the same code on the same arrays, bit-identical by construction
     np.testing.assert_array_equal(serial.total_order, pooled.total_order)
     assert serial.first_order.shape == (2, 2)
 

@@ -94,7 +94,7 @@ def test_newton_finds_the_roots_of_batched_quadratics():
     # the Jacobian kept (chord steps) is the difference quotient at an
     # iterate near the root
     np.testing.assert_allclose(J, sys.jacobian(y), rtol=0.05, atol=1e-6)
-    # the start is not modified
+    # the start is not modified: the same expression on the same numbers, exact
     np.testing.assert_array_equal(y0, sys.root() * 1.2 + 0.1)
 
 
@@ -103,7 +103,7 @@ def test_newton_leaves_converged_systems_alone():
     y0 = sys.root()
     y0[1] += 0.05
     y, J = sys.solve(y0)
-    np.testing.assert_array_equal(y[0], sys.root()[0])
+    np.testing.assert_array_equal(y[0], sys.root()[0])  # left alone: the start's own bits
     assert np.isnan(J[0]).all() and np.isfinite(J[1]).all()
     np.testing.assert_allclose(y[1], sys.root()[1], rtol=1e-10)
 
@@ -222,6 +222,7 @@ FRONT_HEAVY = {"vehicle__cg_ahead": 0.3, "vehicle__drawbar_height": 0.0}
 def test_the_problem_holds_its_case(case):
     p = WheeledProblem(case, SLIPS, "rigid")
     assert p.rigid and p.mode == "equilibrium" and p.tilt_is_free
+    # the case's numbers, held without arithmetic: exact
     assert p.lever == case.track.contact_length
     np.testing.assert_array_equal(p.slip, SLIPS)
     np.testing.assert_array_equal(p.scale, [p.zs, p.zs, case.track_load])
@@ -281,6 +282,7 @@ def test_integrate_marks_invalid_states(case):
     assert ok.tolist() == [True, False, True]
     assert np.isnan(E[1]).all() and np.isfinite(E[[0, 2]]).all()
     out = p.state(z[[0, 2]], np.array([1, 3]))[0]
+    # integrate calls state on exactly these rows and slips: the same call, exact
     np.testing.assert_array_equal(E[[0, 2]], np.column_stack(
         [out["drawbar_pull"], out["vertical_force"], out["centre_of_pressure"]]))
 
@@ -315,8 +317,12 @@ def test_chapter_targets(case):
     rigid = WheeledProblem(case, [0.1], "rigid", "chapter")
     F = np.array([0.0, 4000.0])
     zf, zr = flex.chapter_wheel_sinkages(F)
-    assert zf[0] == zr[0]  # front-heavy at F = 0: the rear sinks like the front
+    # front-heavy at F = 0: the rear sinks like the front (np.maximum hands the rear the
+    # front's load, in the same place of the same call, so the same bits)
+    assert zf[0] == zr[0]
     assert zr[1] > zf[1]  # the weight transfer makes the rear the heavier
+    # chapter_targets is chapter_wheel_sinkages on the same F, and the rigid front target
+    # the same call for the same case: exact
     np.testing.assert_array_equal(flex.chapter_targets(F), (zf, zr))
     # the rigid plate follows the line of wheel centres
     z1, z2 = rigid.chapter_targets(F)
@@ -337,6 +343,7 @@ def test_rigid_start_carries_the_load(case):
     p = WheeledProblem(case, SLIPS, "rigid")
     y0 = p.start()
     assert y0.shape == (SLIPS.size, 3)
+    # z0 copied into the start, and an exact zero pull
     np.testing.assert_array_equal(y0[:, 0], p.z0)
     np.testing.assert_array_equal(y0[:, 1], p.z0)
     np.testing.assert_array_equal(y0[:, 2], 0.0)
@@ -355,6 +362,7 @@ def test_flexible_start_carries_the_load_at_zero_slip(case):
 def test_chapter_start_is_eq_4_19_at_zero_pull(case):
     p = WheeledProblem(case, SLIPS, "flexible", "chapter")
     zf, _ = p.chapter_wheel_sinkages(np.zeros(1))
+    # start() makes this very call (F = np.zeros(1)) and copies its result: exact
     np.testing.assert_array_equal(p.start()[:, :2], zf[0])
 
 
@@ -377,7 +385,8 @@ def test_residual_methods_vanish_at_the_free_tilt_solution(case, model):
     assert np.all(np.abs(p.moment_residual(E, y)[tilted]) <= 1e-9)
     assert np.all(np.abs(p.tilt_residual(y)[~tilted]) <= 1e-9)
     assert not p.wrong_tilt(y, tilted).any()
-    # the residuals the solver used, column by column
+    # the residuals the solver used, column by column: residuals() calls these very
+    # methods on the same arrays, so exact
     R = p.residuals(E, y, idx)
     np.testing.assert_array_equal(R[:, 0], p.vertical_residual(E))
     np.testing.assert_array_equal(R[:, 1], p.moment_residual(E, y))
@@ -389,7 +398,8 @@ def test_residual_methods_vanish_at_the_free_tilt_solution(case, model):
 def test_front_heavy_stays_level_and_leaves_the_moment(case, model):
     p = WheeledProblem(case.replace(**FRONT_HEAVY), SLIPS[:3], model)
     y, E, _ = solved(p)
-    np.testing.assert_array_equal(y[:, 0], y[:, 1])
+    # level to the solver's tolerance: the tilt residual (z_2 - z_1)/z_s is solved to 1e-12
+    np.testing.assert_allclose(y[:, 1], y[:, 0], rtol=0, atol=1e-12 * p.zs)
     assert np.all(p.rear_heaviness(y, np.arange(3)) <= 0)
     assert np.all(np.abs(p.moment_residual(E, y)) > 1e-3)  # the moment stays unbalanced
     assert np.all(np.abs(p.vertical_residual(E)) <= 1e-9)
@@ -413,6 +423,7 @@ def test_chapter_residuals_vanish_at_the_solution(case, model):
     y, E, idx = solved(p)
     assert np.all(np.abs(p.chapter_residuals(y)) <= 1e-9)
     assert np.all(np.abs(p.weight_transfer_residual(E, y)) <= 1e-9)
+    # residuals() calls chapter_residuals on the same y: exact
     np.testing.assert_array_equal(p.residuals(E, y, idx)[:, :2], p.chapter_residuals(y))
     z1, z2 = p.chapter_targets(y[:, 2])
     np.testing.assert_allclose(y[:, 0], z1, rtol=1e-9)
@@ -434,6 +445,7 @@ def test_fixed_tilt_at_the_free_solution_gives_the_free_solution(case, model):
     np.testing.assert_allclose(y, y_free, rtol=1e-7)
     assert np.all(np.abs(fixed.tilt_residual(y, fixed.fixed_tilt)) <= 1e-9)
     assert np.all(np.abs(fixed.moment_residual(E, y)) <= 1e-6)
+    # residuals() calls tilt_residual on the same y and tilt: exact
     np.testing.assert_array_equal(fixed.residuals(E, y, idx)[:, 1],
                                   fixed.tilt_residual(y, fixed.fixed_tilt))
 
@@ -444,7 +456,7 @@ def test_solve_batch_solves_only_the_selection(case):
     sel = np.zeros(SLIPS.size, dtype=bool)
     sel[[1, 4]] = True
     y = p.solve_batch(y0, sel=sel, level=True)
-    np.testing.assert_array_equal(y[~sel], y0[~sel])
+    np.testing.assert_array_equal(y[~sel], y0[~sel])  # not touched: the start's own bits
     E, _ = p.integrate(y[sel, :2], np.flatnonzero(sel))
     assert np.all(np.abs(p.residuals(E, y[sel], np.flatnonzero(sel), level=True)) <= 1e-9)
 
@@ -456,6 +468,8 @@ def test_solve_wheeled_is_the_problem_solved(case, model):
     p = WheeledProblem(c, SLIPS, model)
     y, _, _ = solved(p)
     ref, _, ref_p = p.result(y)
+    # solve_wheeled runs these very steps (the problem, its solve, result) on sorted slips
+    # in this process: bit-identical by construction
     assert set(out) == set(ref)
     for key in out:
         np.testing.assert_array_equal(out[key], ref[key], err_msg=key)

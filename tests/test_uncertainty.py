@@ -7,6 +7,7 @@ import math
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from trackcalc import default_case, sweep
@@ -63,6 +64,7 @@ def test_bands_are_percentiles_of_the_sampled_curves():
     b = monte_carlo(case, ["uniform", "trapezoidal"], n=300, seed=2, slip=SLIPS)
     t = b.table()
     s = sample_values(case, 300, seed=2)
+    # the same sampler with the same seed, as monte_carlo calls it: bit-identical
     np.testing.assert_array_equal(b.samples.values, s.values)
     # sample 17, solved on its own, is row 17 of the sampled values
     keys = {f"{n.replace('.', '__')}": float(v) for n, v in zip(s.names, s.values[17],
@@ -72,8 +74,13 @@ def test_bands_are_percentiles_of_the_sampled_curves():
                                one["drawbar_pull_N"], rtol=1e-12)
     rows = t[t.model == "trapezoidal"]
     v = b.values["trapezoidal"]["drawbar_pull_N"]
-    np.testing.assert_array_equal(rows["drawbar_pull_N_q975"], np.percentile(v, 97.5, axis=0))
-    np.testing.assert_array_equal(rows["drawbar_pull_N_q500"], np.median(v, axis=0))
+    # the table's percentiles are np.percentile's, and its median the 50 % percentile, which
+    # interpolates between the middle values otherwise than np.median averages them: the
+    # same numbers to round-off (1e-12 relative; atol in N for a curve through zero)
+    np.testing.assert_allclose(rows["drawbar_pull_N_q975"], np.percentile(v, 97.5, axis=0),
+                               rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(rows["drawbar_pull_N_q500"], np.median(v, axis=0), rtol=1e-12,
+                               atol=1e-9)
     assert (rows["drawbar_pull_N_q025"] < rows["drawbar_pull_N_q500"]).all()
     d = b.derived()
     assert set(d["result"]) == {"max_drawbar_pull_N", "slip_at_max_drawbar_pull",
@@ -89,7 +96,10 @@ def test_the_same_seed_gives_the_same_bands_on_a_process_pool():
     with ProcessPoolExecutor(max_workers=2) as ex:
         pooled = monte_carlo(case, "trapezoidal", n=120, seed=5, slip=SLIPS,
                              executor=ex).table()
-    assert serial.equals(pooled)
+    # serially monte_carlo hands batch_sweep chunks of 6 sets, on the pool one of all 120:
+    # the blocks of the vectorised solve differ, so the node sums may round differently in
+    # the last bit (on another processor): 1e-12 relative; atol for the columns that are 0
+    pd.testing.assert_frame_equal(serial, pooled, check_exact=False, rtol=1e-12, atol=1e-9)
     other = monte_carlo(case, "trapezoidal", n=120, seed=6, slip=SLIPS).table()
     assert not serial.equals(other)
 

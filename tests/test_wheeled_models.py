@@ -664,5 +664,7 @@ def test_slips_in_any_order_and_repeated_give_the_sorted_results(model):
     mixed = sweep(case, model, slip)
     u = np.unique(slip)
     ref = sweep(case, model, u).set_index("slip")
+    # solve_wheeled solves exactly np.unique(slip) and puts the rows back: the same code on
+    # the same arrays, so bit for bit is what the code guarantees
     for col in ("drawbar_pull_N", "tractive_effort_N", "max_sinkage_m", "tilt_deg"):
         np.testing.assert_array_equal(mixed[col].to_numpy(), ref.loc[slip, col].to_numpy())
