@@ -5,13 +5,13 @@ Run from anywhere::
     python docs/make_figures.py
 
 It writes ``docs/img/performance.png``: the four performance curves
-(:func:`trackcalc.plotting.plot_performance`) of the built-in default case,
+(:func:`trackcalc.ui.plotting.plot_performance`) of the built-in default case,
 all four track models; and ``docs/img/calibration.png``: the trapezoidal
 model calibrated to the sample traction records
 (:func:`trackcalc.ui.plotting.plot_calibration`); and ``docs/img/bands.png``: the
 Monte Carlo band of the drawbar pull with the soil fitted to the sample bevameter
-records (:func:`trackcalc.ui.plotting.plot_bands`, as notebook 06 makes it).  The PNG carries no version metadata, so it
-changes only when the results or the plot do.
+records (:func:`trackcalc.ui.plotting.plot_bands`, as notebook 06 makes it).  The PNG
+carries no version metadata, so it changes only when the results or the plot do.
 """
 
 from __future__ import annotations
@@ -22,12 +22,13 @@ import matplotlib
 import numpy as np
 
 import trackcalc
+from trackcalc.core.parameters import MODEL_NAMES
 from trackcalc.ui.plotting import plot_performance
 
 matplotlib.use("Agg")
 
 IMG = Path(__file__).resolve().parent / "img"
-MODELS = ["uniform", "trapezoidal", "rigid", "flexible"]
+MODELS = list(MODEL_NAMES)  # all four, in the registry's order
 
 
 def performance_figure(path: Path) -> Path:

@@ -129,7 +129,7 @@ def test_a_case_file_on_the_command_line(case_file):
                        'models = ["uniform"]')])
     a = build_app(str(path))
     try:
-        assert a.explorer.case.soil.c_a == 2000.0
+        assert a.explorer.case.soil.c_a == pytest.approx(2000.0, rel=1e-14)  # "2.0 kPa"
         assert a.explorer.models == ["uniform"]
         assert path.name in a.case_label.value
         assert a.message.value == ""
@@ -141,7 +141,7 @@ def test_an_unreadable_case_file_shows_the_default_and_says_why(tmp_path):
     a = build_app(str(tmp_path / "missing.toml"))
     try:
         assert "Could not open" in a.message.value and "missing.toml" in a.message.value
-        assert a.explorer.case.soil.c_a == 2690.0
+        assert a.explorer.case.soil.c_a == pytest.approx(2690.0, rel=1e-14)
     finally:
         a.explorer.close()
 
@@ -150,7 +150,7 @@ def test_a_case_that_cannot_be_swept_shows_the_default_and_says_why(monkeypatch)
     real = appmod.ModelExplorer
 
     def explorer(case, *args, **kwargs):
-        if case.soil.c_a == 2000.0:
+        if case.soil.c_a == 2000.0:  # "2 kPa": 2 x 1000, exact in binary
             raise trackcalc.SolverError("no equilibrium (made up)")
         return real(case, *args, **kwargs)
 
@@ -158,7 +158,7 @@ def test_a_case_that_cannot_be_swept_shows_the_default_and_says_why(monkeypatch)
     a = build_app(flat_case(soil__c_a="2 kPa"))
     try:
         assert "Could not show" in a.message.value and "no equilibrium" in a.message.value
-        assert a.explorer.case.soil.c_a == 2690.0
+        assert a.explorer.case.soil.c_a == pytest.approx(2690.0, rel=1e-14)
         # a later case it cannot show leaves the one on screen
         before = a.explorer
         assert not a.open_case(flat_case(soil__c_a="2 kPa"))

@@ -208,7 +208,9 @@ def test_untouched_the_page_shows_the_starting_case_and_exports_it_exactly(page,
     exported, start = trackcalc.load_case(path), trackcalc.load_case(files["start"])
     for table in ("soil", "vehicle", "track"):  # every value exactly, not to the step
         assert getattr(exported, table) == getattr(start, table), table
-    assert exported.soil.k_c == 5270.0 and exported.track.exit_ratio == 1.0 / 3.0
+    # "5.27 kN/m^(n+1)" converted: 5270 to round-off, not the slider's 5300
+    assert exported.soil.k_c == pytest.approx(5270.0, rel=1e-14)
+    assert exported.track.exit_ratio == 1.0 / 3.0  # the case's own 1/3, passed on
 
 
 def test_a_slider_moved_with_the_keyboard_changes_the_plot_image(page):

@@ -14,19 +14,21 @@ from trackcalc.models.case import Case, Soil, Track, Vehicle
 
 
 def test_default_case_values_are_si(case):
-    # Table 4.1 at 21.6 % water content and Wong's sandy loam (LLL, 15 %).
-    assert case.soil.c_a == 2690.0
+    # Table 4.1 at 21.6 % water content and Wong's sandy loam (LLL, 15 %).  Values given
+    # with a unit are converted (a multiplication): to round-off; degrees pass as given
+    assert case.soil.c_a == pytest.approx(2690.0, rel=1e-14)
     assert case.soil.delta == 29.9
     assert case.soil.k_c == pytest.approx(5270.0, rel=1e-14)
     assert case.soil.k_phi == pytest.approx(1515040.0, rel=1e-14)
     assert case.soil.K == pytest.approx(0.025, rel=1e-14)
-    assert case.vehicle.weight == 24000.0
+    assert case.vehicle.weight == pytest.approx(24000.0, rel=1e-14)
     assert case.track.width == pytest.approx(0.4, rel=1e-14)
-    assert case.track_load == 12000.0
+    assert case.track_load == pytest.approx(12000.0, rel=1e-14)
     np.testing.assert_allclose(case.run.slip, np.linspace(0, 0.6, 25))
 
 
 def test_load_case_equals_default(case, case_file):
+    # the same text through the same parser: the same floats, exactly
     assert load_case(case_file()) == Case(
         **{**case.__dict__, "origin": str(case_file())})
 
@@ -161,8 +163,8 @@ def test_missing_file_and_not_utf8(tmp_path):
 
 def test_replace_checks_like_a_case_file(case):
     c2 = case.replace(soil__c_a="1.55 kPa", vehicle__weight=30e3)
-    assert (c2.soil.c_a, c2.vehicle.weight) == (1550.0, 30e3)
-    assert case.soil.c_a == 2690.0  # the original is untouched
+    assert (c2.soil.c_a, c2.vehicle.weight) == pytest.approx((1550.0, 30e3), rel=1e-14)
+    assert case.soil.c_a == pytest.approx(2690.0, rel=1e-14)  # the original is untouched
     with pytest.raises(InputError, match=r"\[soil\] K"):
         case.replace(soil__K=-1.0)
     with pytest.raises(InputError, match="unknown parameter"):
@@ -172,6 +174,7 @@ def test_replace_checks_like_a_case_file(case):
 
 
 def test_to_dict_round_trips(case):
+    # to_dict hands over the floats themselves: exact
     assert parse_case(case.to_dict(), origin=case.origin) == case
 
 

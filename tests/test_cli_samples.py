@@ -76,6 +76,20 @@ def test_samples_need_an_uncertain_case_and_sensible_options(tmp_path, capsys):
         assert message in err and err.count("\n") == 1, (argv, err)
 
 
+def assert_same_bands(a, b):
+    """Two bands CSVs of the same seed: the same notes (after the first line, which names
+    the command) and the same numbers to round-off.  The serial run hands batch_sweep
+    chunks of other sizes than a pool or a cluster does, whose vectorised node sums may
+    round otherwise in the last bit on another processor: 1e-12 relative, and an atol
+    (in N, or -) for the columns that are 0."""
+    def notes(path):
+        return [ln for ln in path.read_text().splitlines()[1:] if ln.startswith("#")]
+
+    assert notes(a) == notes(b)
+    pd.testing.assert_frame_equal(pd.read_csv(a, comment="#"), pd.read_csv(b, comment="#"),
+                                  check_exact=False, rtol=1e-12, atol=1e-9)
+
+
 def test_samples_on_a_process_pool_equal_the_serial_run(case_file, tmp_path, capsys):
     a, b = tmp_path / "a.csv", tmp_path / "b.csv"
     for out, extra in ((a, []), (b, ["--processes", "2"])):
@@ -83,7 +97,7 @@ def test_samples_on_a_process_pool_equal_the_serial_run(case_file, tmp_path, cap
                          "--samples", "200", "-o", str(out)] + extra)
         assert code == 0, capsys.readouterr().err
     capsys.readouterr()
-    assert a.read_text().splitlines()[1:] == b.read_text().splitlines()[1:]
+    assert_same_bands(a, b)
 
 
 def test_progress_shows_only_on_a_terminal_after_the_wait():
@@ -126,7 +140,7 @@ def test_samples_on_a_dask_cluster_equal_the_serial_run(case_file, tmp_path, cap
                      "--samples", "150", "-o", str(a)])
     assert code == 0
     capsys.readouterr()
-    assert a.read_text().splitlines()[1:] == b.read_text().splitlines()[1:]
+    assert_same_bands(a, b)
 
 
 def test_a_workbook_carries_the_uncertainty_back(case_file, tmp_path, capsys):

@@ -4,6 +4,10 @@ The LibreOffice tests recalculate every test workbook headlessly in one
 soffice run (``excel_helpers.recalculate``) and compare every formula cell
 with trackcalc's own value; they skip without LibreOffice, except in CI
 (``CI=true``), where its absence fails them.
+
+Inputs read back from a workbook that openpyxl wrote are compared exactly: every float is
+written with all its digits and parsed back, the same bits on any machine.  What
+LibreOffice saved (15 significant digits) or recalculated is compared to a tolerance.
 """
 
 from __future__ import annotations
@@ -369,6 +373,8 @@ def test_inputs_sheet_is_readable(saved, default_book):
 def test_stored_slips_are_the_decimals_asked_for(saved):
     """0.1, not np.linspace's 0.09999999999999999: VLOOKUP(0.1, ..., FALSE) finds its row."""
     decimals = [k * 25 / 1000 for k in range(25)]  # 0, 0.025, ..., 0.6 as typed
+    # the run makes its slips with this integer arithmetic, one correctly rounded division
+    # each: the same bits on any machine, and bit equality is the point (VLOOKUP's match)
     assert trackcalc.default_case().run.slip.tolist() == decimals
     columns = {"Data": [saved["Data"].cell(row=r, column=2).value for r in range(2, 102)],
                "Uniform": []}
@@ -883,6 +889,7 @@ def test_soil_shear_and_wong_workbook_recalculates_as_trackcalc(recalculated):
              ("shear_cohesion", "shear_angle", "internal_resistance_wong")}
     got = {n: wb[sheet][ref.replace("$", "")].value for n, ((sheet, ref),) in named.items()}
     R_in = (24e3 / 9.80665 / 1000) * (222 + 3 * 12) / 2  # per track [N], written out here
+    # 2590 and 31.1 have fewer than 15 digits: LibreOffice gives them back exactly
     assert got["shear_cohesion"] == case.soil.c and got["shear_angle"] == case.soil.phi
     assert got["internal_resistance_wong"] == pytest.approx(R_in, rel=1e-12)
     edited = case.replace(**{k.replace(".", "__"): v for k, v in SOIL_EDIT.items()})
@@ -892,6 +899,8 @@ def test_soil_shear_and_wong_workbook_recalculates_as_trackcalc(recalculated):
     ws = values["soil_edited"]["Uniform"]
     _compare_uniform(ws, df, edited, rtol=1e-12)
     without_c_a = edited.replace(soil__c_a=case.soil.c_a)  # c_a is not in the soil's law
+    # c_a enters no operation: the same code on the same numbers in this process, so the
+    # sweep is bit-identical, which is what shows that c_a is not used
     assert trackcalc.sweep(without_c_a, "uniform").equals(df)
     before = trackcalc.sweep(case, "uniform")
     assert np.all(np.abs(df.drawbar_pull_N.to_numpy() - before.drawbar_pull_N.to_numpy()) > 5)

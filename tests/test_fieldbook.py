@@ -62,7 +62,10 @@ def books(comparison, traction_fit, tmp_path_factory):
 
 def stored(values):
     """What openpyxl stores of floats: 16 significant digits (``"%.16g"``, openpyxl's
-    ``safe_string``), so a value reads back as ``float("%.16g" % v)``, not always ``v``."""
+    ``safe_string``), so a value reads back as ``float("%.16g" % v)``, not always ``v``.
+
+    The tests compare the cells exactly with this: the same formatting and parsing of the
+    same numbers, which gives the same bits on any machine."""
     return [float(f"{v:.16g}") if isinstance(v, float) else v for v in values]
 
 
@@ -176,7 +179,10 @@ def test_csv_round_trip(tmp_path, comparison):
     head = [ln for ln in text.splitlines() if ln.startswith("#")]
     assert "# case: <built-in default>" in head
     assert any("uniform model: solved exactly" in ln for ln in head)
-    back = pd.read_csv(path, comment="#")
+    # the file holds 17 significant digits (%.17g), and Python's float() (the python engine)
+    # reads each back as the very float written, on any machine; the C engine's own parser
+    # need not round every 17-digit number correctly, so exact would then test the parser
+    back = pd.read_csv(path, comment="#", engine="python")
     pd.testing.assert_frame_equal(back, comparison.points, check_exact=True,
                                   check_dtype=False)
 
@@ -204,6 +210,7 @@ def test_calibrated_case_file_loads_back_exactly(tmp_path, traction_fit):
     path = tmp_path / "calibrated.toml"
     path.write_text(traction_case_toml(traction_fit), encoding="utf-8")
     back = trackcalc.load_case(path)
+    # the TOML holds repr's digits, which tomllib parses back to the same floats: exact
     assert dataclasses.replace(back, origin="", uncertainty=None) == dataclasses.replace(
         traction_fit.case, origin="")
     assert repr(back.soil.K) == repr(traction_fit.fit["K"])

@@ -73,7 +73,7 @@ print(json.dumps({"file": trackcalc.__file__, "data": str(data_folder()),
     assert Path(got["file"]).parent != ROOT / "trackcalc"
     assert "site-packages" in Path(got["file"]).parts
     assert Path(got["data"]).parent == Path(got["file"]).parent  # trackcalc/data
-    assert got["c_a"] == 2690.0 and 0.3 < got["n"] < 1.2
+    assert got["c_a"] == pytest.approx(2690.0, rel=1e-14) and 0.3 < got["n"] < 1.2
 
 
 @needs_install

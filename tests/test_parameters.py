@@ -92,6 +92,8 @@ def test_scale_is_the_si_value_of_one_display_unit(p):
 @pytest.mark.parametrize("p", NUMERIC, ids=ids)
 def test_display_round_trip(p):
     values = np.array([0.0, 1.0, 0.025, 2690.0, 1515.04e3, -3.7, 1e-9])
+    # exact below: to_display is this one division by the scale and from_display one
+    # multiplication, each correctly rounded (IEEE 754) on any machine
     shown = p.to_display(values)
     np.testing.assert_allclose(shown, values / p.scale, rtol=0, atol=0)
     np.testing.assert_allclose(p.from_display(shown), values, rtol=1e-15)
@@ -101,6 +103,7 @@ def test_display_round_trip(p):
 
 
 def test_display_examples():
+    # 2690 / 1000, correctly rounded, is the double nearest 2.69: the literal, exactly
     assert parameter("soil", "c_a").to_display(2690.0) == 2.69
     assert parameter("soil", "K").to_display(0.025) == pytest.approx(25.0)
     assert (parameter("soil", "k_c").display_unit, parameter("soil", "k_c").scale) == (
@@ -165,6 +168,143 @@ def test_exit_rules_are_defined_once():
     assert where == {name: ["trackcalc/core/parameters.py"] for name in where}
     assert set(where) == {"EXIT_RULES", "SINKAGE_MODES", "MODEL_NAMES", "PARAMETERS",
                           "FIT_QUANTITIES"}
+
+
+#: The choices the registry owns, each typed in core/parameters.py and nowhere else: a
+#: list of two or more of them elsewhere, all or a part (the usual stale copy), is a copy.
+REGISTRY_CHOICES = {
+    "MODEL_NAMES": registry.MODEL_NAMES,
+    "SINKAGE_MODES": registry.SINKAGE_MODES,
+    "EXIT_RULES": registry.EXIT_RULES,
+    "SHEAR_LAWS": registry.SHEAR_LAWS,
+    "INTERNAL_RESISTANCE_RULES": registry.INTERNAL_RESISTANCE_RULES,
+    **{f"[{p.table}] {p.key} choices": p.choices for p in PARAMETERS if p.choices},
+}
+
+#: The key lists of the registry: a list of all of one elsewhere is a copy (a few keys
+#: chosen for a purpose, such as the summary's optional ones, are not).
+REGISTRY_KEYS = {
+    **{f"the [{t}] keys": tuple(p.key for p in PARAMETERS if p.table == t)
+       for t in sorted({p.table for p in PARAMETERS})},
+    "the case keys as table.key": tuple(ids(p) for p in PARAMETERS),
+    "the fit quantities": tuple(q.key for q in FIT_QUANTITIES),
+}
+
+#: Module-level lists of model names found before the rule was a test (issue 16): the
+#: flat/wheeled split of the models, typed in ui/plotting.py and ui/app.py.  A registry
+#: constant for it is the cure, left to the restructuring of ui/; no new name may join.
+KNOWN_MODEL_SUBSETS = {"_FLAT_MODELS", "_WHEELED_MODELS", "_WHEELED"}
+
+
+def _literal_strings(node):
+    """The strings of a literal tuple, list or set (or tuple(...), frozenset(...) of one), a
+    dict's keys and string values; None for anything else."""
+    if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id in (
+            "tuple", "list", "set", "frozenset") and len(node.args) == 1 and not node.keywords:
+        node = node.args[0]
+    try:
+        value = ast.literal_eval(node)
+    except (ValueError, TypeError, SyntaxError, MemoryError, RecursionError):
+        return None
+    if isinstance(value, dict):
+        items = [*value, *(v for v in value.values() if isinstance(v, str))]
+        return [x for x in items if isinstance(x, str)], value
+    if isinstance(value, (tuple, list, set, frozenset)) and all(isinstance(x, str)
+                                                                for x in value):
+        return list(value), None
+    return None
+
+
+def _module_constants(path: Path):
+    """(name, line, strings, dict or None) of each assignment at module or class level."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    bodies = [tree.body] + [n.body for n in ast.walk(tree) if isinstance(n, ast.ClassDef)]
+    for body in bodies:
+        for node in body:
+            if isinstance(node, ast.Assign):
+                targets, value = node.targets, node.value
+            elif isinstance(node, ast.AnnAssign) and node.value is not None:
+                targets, value = [node.target], node.value
+            else:
+                continue
+            found = _literal_strings(value)
+            if found is None:
+                continue
+            for t in targets:
+                if isinstance(t, ast.Name):
+                    yield t.id, node.lineno, *found
+
+
+def _copies_of_registry_data(path: Path, rel: str):
+    """What a module-level constant of ``path`` repeats of the registry, one line each.
+
+    A copy is a literal list of two or more strings that all belong to one of the
+    registry's choices (:data:`REGISTRY_CHOICES`), a list of all the keys of one of
+    :data:`REGISTRY_KEYS`, or a dict keyed by case keys whose values repeat their
+    registry unit, symbol or label.
+    """
+    attributes = {}
+    for p in ENTRIES:
+        attributes.setdefault(p.key, set()).update(
+            v for v in (p.si_unit, p.display_unit, p.symbol, p.label) if v)
+    for name, line, strings, mapping in _module_constants(path):
+        where = f"{rel}:{line} {name}"
+        if mapping is not None:  # a dict: its keys as a list, and a local table of units
+            keys = [k for k in mapping if isinstance(k, str)]
+            repeated = [k for k in keys if isinstance(mapping[k], str)
+                        and mapping[k] in attributes.get(k, ())]
+            if len(repeated) >= 2:
+                yield f"{where}: the registry's units or labels of {sorted(repeated)}"
+            continue
+        if len(set(strings)) < 2:
+            continue
+        for list_name, members in REGISTRY_CHOICES.items():
+            if set(strings) <= set(members):
+                if list_name == "MODEL_NAMES" and name in KNOWN_MODEL_SUBSETS:
+                    break
+                yield f"{where} = {tuple(strings)}: a copy of {list_name} {tuple(members)}"
+                break
+        else:
+            for list_name, members in REGISTRY_KEYS.items():
+                if set(strings) == set(members):
+                    yield f"{where}: a copy of {list_name}"
+                    break
+
+
+def test_no_module_copies_the_registry_data():
+    """Every module-level (or class-level) constant of the package and the docs scripts
+    that repeats a list of the registry (model names, sinkage modes, exit rules, shear
+    laws, any key's choices; all the keys of a table, the case keys, the fit quantities),
+    or a dict of the keys' units or labels, is a copy that goes stale when the registry
+    changes: use the registry's own (core/parameters.py) instead."""
+    copies = []
+    for path in [*sorted((ROOT / "trackcalc").rglob("*.py")),
+                 *sorted((ROOT / "docs").glob("*.py"))]:
+        rel = path.relative_to(ROOT).as_posix()
+        if rel != "trackcalc/core/parameters.py":
+            copies.extend(_copies_of_registry_data(path, rel))
+    assert not copies, "registry data copied outside core/parameters.py:\n" + "\n".join(copies)
+
+
+def test_the_copy_finder_finds_copies(tmp_path):
+    """The finder of test_no_module_copies_the_registry_data on a module that has copies."""
+    path = tmp_path / "copies.py"
+    path.write_text(
+        'RULES = ("ratio", "okello", "karafiath")\n'
+        'MODES = frozenset({"chapter", "equilibrium"})\n'
+        'class Panel:\n'
+        '    FLAT = ["uniform", "trapezoidal"]\n'
+        'UNITS = {"c_a": "Pa", "K": "m", "n": 2}\n'
+        'KEYS = ("speed", "weight", "tracks", "drawbar_height", "cg_ahead")\n'
+        'SHOWN = ("weight", "speed")\n'  # two keys chosen for a purpose: no copy
+        'COLOURS = {"uniform": "#000", "rigid": "#111"}\n'  # per-model values: no copy
+        'ONE = ("ratio",)\n'
+        'def f():\n'
+        '    local = ("uniform", "rigid")\n', encoding="utf-8")
+    found = list(_copies_of_registry_data(path, "copies.py"))
+    names = [line.split(" ")[1].rstrip(":") for line in found]
+    assert names == ["RULES", "MODES", "UNITS", "KEYS", "FLAT"], found
+    assert "a copy of EXIT_RULES" in found[0] and "copy of MODEL_NAMES" in found[4]
 
 
 def test_unknown_exit_rule_message_lists_the_registry_rules():
@@ -248,6 +388,7 @@ def test_fit_rows_use_the_registry_display():
     for (name, est, se, lo, hi, unit), i in zip(fit.rows(), range(2), strict=True):
         q = by_key(name)
         assert unit == q.display_unit
+        # rows() divides by the registry's scale: the same one division, exact
         assert est == fit.estimates[i] / q.scale and se == fit.standard_errors[i] / q.scale
         assert (lo, hi) == tuple(fit.intervals[i] / q.scale)
         assert fit.units[i] == q.si_unit

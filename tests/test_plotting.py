@@ -183,6 +183,8 @@ def test_plot_pressure_distribution(case):
     fig, ax, lines = plot_pressure_distribution(case, MODELS, 0.2)
     assert list(lines) == MODELS
     for model, line in lines.items():
+        # the plot draws contact_line_data(case, model, slip), the call pressure_line_data
+        # makes: the same numbers, exactly
         x, p = pressure_line_data(case, model, 0.2)
         np.testing.assert_array_equal(line.get_xdata(), x)
         np.testing.assert_array_equal(line.get_ydata(), p)
@@ -229,6 +231,8 @@ def test_line_nodes_are_the_profile(case, model):
     prof = trackcalc.models.contact_profile(case, model, 0.2)
     d = contact_line_data(case, model, 0.2)
     again = contact_line_data(case, model, 0.2, profile=prof)
+    # without a profile contact_line_data solves contact_profile(case, model, slip) itself,
+    # the very call above: exact
     for key in ("x", "pressure", "shear_stress"):
         np.testing.assert_array_equal(d[key], again[key])
     inner = np.isin(d["x"], prof["x_m"].to_numpy())
@@ -305,7 +309,7 @@ def test_flexible_lines_peak_under_the_wheels(case):
 def test_flat_shear_line(case):
     x, tau = shear_line_data(case, "uniform", 0.2)
     x_p, _ = pressure_line_data(case, "uniform", 0.2)
-    np.testing.assert_array_equal(x, x_p)
+    np.testing.assert_array_equal(x, x_p)  # both from the same contact_line_data call: exact
     s, p = case.soil, case.track_load / (case.track.width * case.track.contact_length)
     expected = trackcalc.soil.shear_stress_development(
         trackcalc.soil.rubber_friction_limit(p, s.c_a, s.delta), 0.2 * x[1:-1], s.K) / 1e3
@@ -317,6 +321,7 @@ def test_plot_shear_and_wheeled_axes(case):
     fig, ax, lines = plot_shear_distribution(case, MODELS + WHEELED, 0.2)
     assert list(lines) == MODELS + WHEELED
     x, tau = shear_line_data(case, "flexible", 0.2)
+    # the line is drawn from the same contact_line_data call: exact
     np.testing.assert_array_equal(lines["flexible"].get_ydata(), tau)
     assert ax.get_xlim()[0] == pytest.approx(min(x))  # the flexible entry lies ahead of 0
     assert ax.get_title() == "Shear stress at 20.0 % slip"
@@ -334,7 +339,9 @@ def test_sinkage_mode_reaches_the_lines(case):
     ch = contact_line_data(case, "flexible", 0.2, sinkage="chapter")
     via_case = contact_line_data(case.replace(track__sinkage="chapter"), "flexible", 0.2)
     assert ch["pressure"].max() > 1.2 * eq["pressure"].max()  # 4.19 sinks the wheels deeper
-    np.testing.assert_array_equal(ch["pressure"], via_case["pressure"])
+    # the argument and the case's key choose the same solve: the same numbers to round-off
+    # (1e-12 relative; atol in kPa for the lifted span's zeros)
+    np.testing.assert_allclose(ch["pressure"], via_case["pressure"], rtol=1e-12, atol=1e-12)
 
 
 # ---------------------------------------------------------------------------
@@ -384,7 +391,7 @@ def test_flexible_shape_geometry(case, sinkage):
     assert np.hypot(*(centre - (xf, yf))) == pytest.approx(radius + r, rel=1e-9)
     assert np.hypot(*(centre - (xr, yr))) == pytest.approx(radius + r, rel=1e-9)
     assert centre[1] < 0.0  # the span arches upwards between the wheels
-    # the closed path goes over the tops of the wheels
+    # the closed path goes over the tops of the wheels (its last point is a copy of the first)
     assert tx[0] == tx[-1] and ty[0] == ty[-1]
     assert ty.max() == pytest.approx(max(yf, yr) + r, abs=1e-5)  # 241 points round a wheel
     # the profile nodes lie on the drawn path (sampling of the arcs: 3e-5 m)
@@ -459,6 +466,7 @@ def test_update_track_shape_moves_artists_in_place(case):
     assert dict(art) == before  # the same artist objects
     assert art["true", "front_wheel"].center == pytest.approx(data["wheels"]["front"])
     assert art["true", "rear_wheel"].center == pytest.approx(data["wheels"]["rear"])
+    # the artists take these arrays (heights x 1e3, the same one multiplication): exact
     np.testing.assert_array_equal(art["true", "track"].get_xdata(), data["track"][0])
     np.testing.assert_array_equal(art["exaggerated", "track"].get_ydata(), 1e3 * data["track"][1])
     np.testing.assert_array_equal(art["true", "soil"].get_ydata(), data["soil"][1])
@@ -527,6 +535,7 @@ def test_plot_sinkage_fit_draws_records_fit_and_band(bevameter):
     for plate, a in art.items():
         sel = rec.plate == plate
         b = rec.width[sel][0]
+        # the records themselves, scaled by the same one multiplication: exact
         np.testing.assert_array_equal(a["points"].get_xdata(), 1e3 * rec.sinkage[sel])
         np.testing.assert_array_equal(a["points"].get_ydata(), rec.pressure[sel] / 1e3)
         z = a["fit"].get_xdata() / 1e3

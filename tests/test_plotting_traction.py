@@ -89,7 +89,10 @@ def test_binned_medians_are_numpys_per_bin():
     edges = np.linspace(x.min(), x.max(), 9)
     for k in range(8):
         sel = (x >= edges[k]) & ((x < edges[k + 1]) if k < 7 else (x <= edges[k + 1]))
-        assert b["median"][k] == np.median(y[sel])
+        # binned_medians takes its median as the 50 % percentile, which interpolates between
+        # the two middle values otherwise than np.median averages them: round-off.  The
+        # rest are the very calls binned_medians makes on the same points: exact
+        assert b["median"][k] == pytest.approx(np.median(y[sel]), rel=1e-12)
         assert b["x"][k] == np.median(x[sel])
         assert b["q25"][k] == np.percentile(y[sel], 25)
         assert b["q75"][k] == np.percentile(y[sel], 75)
@@ -124,6 +127,7 @@ def test_comparison_curves_are_the_comparisons_in_kn(comparison, quantity):
     assert sorted(art["curves"]) == sorted((m, w) for m in MODELS for w in weights)
     for (model, w), line in art["curves"].items():
         rows = curves[(curves.model == model) & (curves.weight_N == w)]
+        # the comparison's own columns, scaled by the same one operation: exact
         np.testing.assert_array_equal(line.get_xdata(), rows["slip"].to_numpy() * 100)
         np.testing.assert_array_equal(line.get_ydata(), rows[f"{quantity}_N"].to_numpy() / 1e3)
         assert line.get_linestyle() == model_linestyle(model)
@@ -259,6 +263,7 @@ def test_calibration_draws_start_dashed_and_calibrated_solid(calibration):
         for w, line in art[which].items():
             rows = curves[curves.weight_N == w]
             assert line.get_linestyle() == style
+            # the comparison's own columns, scaled by the same one operation: exact
             np.testing.assert_array_equal(line.get_ydata(), rows["drawbar_pull_N"] / 1e3)
             np.testing.assert_array_equal(line.get_xdata(), rows["slip"] * 100)
     # the calibrated curve meets the medians better than the starting one

@@ -3,6 +3,11 @@
 Bad records must name the file, the line and the column; the published
 values must match their sources; a published parameter set and a fitted
 one must survive the trip through a case file with their units.
+
+Values read from a file without a unit conversion (parsed decimals, every digit of a
+fitted value written and read back, Table 4.1 at its own water contents) are compared
+exactly: parsing gives the same float on any machine.  Converted values (kN to N, cm to
+m) are compared to a stated tolerance.
 """
 
 import importlib.util
@@ -386,7 +391,8 @@ def test_sinkage_defaults_and_units(tmp_path):
     path = write_sinkage(tmp_path, ["5,0.01,50000", "5,0.02,80000", "10,0.01,40000"],
                          header="width_cm,sinkage_m,pressure_Pa")
     rec = read_sinkage_csv(path)
-    assert rec.width.tolist() == [0.05, 0.05, 0.1]
+    # cm to m is a multiplication (pint): to round-off
+    assert rec.width.tolist() == pytest.approx([0.05, 0.05, 0.1], rel=1e-15)
     assert rec.plates == ["rectangle 50 mm", "rectangle 100 mm"]
     assert rec.pressure.tolist() == [50000.0, 80000.0, 40000.0]
 

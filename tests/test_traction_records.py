@@ -65,8 +65,9 @@ def test_slip_as_a_fraction_and_forces_per_track(tmp_path):
 
 def test_a_european_csv_with_semicolons_and_decimal_commas(tmp_path):
     rec = read_traction_records(write(tmp_path, "slip_pct;drawbar_pull_kN\n12,5;3,25\n"))
-    assert rec.slip.tolist() == [0.125]
-    assert rec.drawbar_pull.tolist() == [3250.0]
+    # % and kN are converted (a division, a multiplication): to round-off
+    assert rec.slip.tolist() == pytest.approx([0.125], rel=1e-15)
+    assert rec.drawbar_pull.tolist() == pytest.approx([3250.0], rel=1e-15)
 
 
 def test_several_runs_and_select(tmp_path):
@@ -78,7 +79,7 @@ def test_several_runs_and_select(tmp_path):
     assert sub.tests == ["a", "c"]
     assert sub.line.tolist() == [2, 3, 6]
     np.testing.assert_allclose(sub.drawbar_pull, [100, 200, 220])
-    assert rec.select("b").slip.tolist() == [0.1, 0.3]
+    assert rec.select("b").slip.tolist() == [0.1, 0.3]  # parsed, not converted: exact
     with pytest.raises(InputError, match="no test 'd'"):
         rec.select("d")
 
@@ -240,5 +241,5 @@ def test_a_row_lacking_one_force_is_kept_for_the_other(tmp_path):
     assert rec.excluded == {"missing drawbar_pull and missing tractive_effort": [5]}
     assert rec.flagged == {"missing drawbar_pull": [3], "non-numeric tractive_effort": [4]}
     assert rec.drawbar_pull[1] != rec.drawbar_pull[1]  # NaN
-    assert rec.tractive_effort.tolist()[:2] == [6000.0, 7000.0]
+    assert rec.tractive_effort.tolist()[:2] == pytest.approx([6000.0, 7000.0], rel=1e-15)  # kN
     assert "kept 1 row with missing drawbar_pull (line 3)" in rec.report()

@@ -3,6 +3,10 @@
 The reader (trackcalc.iotools.casefile) builds Case.uncertainty; Case.to_dict,
 the fits' TOML (iotools.soiltoml) and traction_case_toml write it back; the
 sampler (analysis.sampling) draws from it.
+
+Values given with a unit ("2.69 kPa", "2 mm") are converted, a multiplication, and are
+compared to a tolerance; bare numbers, correlations and values written with every digit
+and read back are the same floats on any machine and are compared exactly.
 """
 
 from __future__ import annotations
@@ -57,9 +61,10 @@ def test_sd_form_with_units_and_bare_si():
     unc = case.uncertainty
     # the registry's order (soil c_a, delta, K), whatever the file's
     assert unc.names == ("soil.c_a", "soil.delta", "soil.K")
-    assert unc.sd == (200.0, 0.5, 0.002)
+    assert unc.sd == pytest.approx((200.0, 0.5, 0.002), rel=1e-14)
     assert unc.correlation == ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
-    assert (case.soil.c_a, case.soil.delta, case.soil.K) == (2690.0, 29.9, 0.025)
+    assert (case.soil.c_a, case.soil.delta, case.soil.K) == pytest.approx((2690.0, 29.9, 0.025),
+                                                                          rel=1e-14)
 
 
 def test_sd_units_of_angles_moduli_and_forces():
@@ -95,7 +100,9 @@ def test_sd_zero_is_kept_as_known_exactly():
     assert case.uncertainty.names == ("soil.c_a", "soil.K")
     assert case.uncertainty.sd_of("soil.K") == 0.0
     s = sample_values(case, 500, seed=3)
-    assert np.all(s.values[:, 1] == 0.025)
+    # an sd of 0 leaves the value itself in every draw (value + 0 x z): exact
+    assert case.soil.K == pytest.approx(0.025, rel=1e-14)
+    assert np.all(s.values[:, 1] == case.soil.K)
 
 
 def test_uncertain_value_given_wins_over_table_4_1_and_a_named_soil():
@@ -109,9 +116,9 @@ K = "25 mm"
     start = BASE.index("[soil]")
     stop = BASE.index("[vehicle]")
     case = parse(BASE[:start] + soil + "\n" + BASE[stop:])
-    assert case.soil.c_a == 2000.0 and case.soil.n == 0.9
+    assert case.soil.c_a == pytest.approx(2000.0, rel=1e-14) and case.soil.n == 0.9
     assert case.uncertainty.names == ("soil.c_a", "soil.n")
-    assert case.uncertainty.sd == (100.0, 0.02)
+    assert case.uncertainty.sd == pytest.approx((100.0, 0.02), rel=1e-14)
 
 
 def test_correlation_table():
@@ -221,7 +228,7 @@ def uncertain_case():
 
 def test_to_dict_round_trips(uncertain_case):
     d = uncertain_case.to_dict()
-    assert d["soil"]["K"] == {"value": 0.025, "sd": 0.002}
+    assert d["soil"]["K"] == pytest.approx({"value": 0.025, "sd": 0.002}, rel=1e-14)
     assert d["correlation"] == {"soil.c_a, soil.delta": -0.93,
                                 "soil.K, vehicle.weight": 0.1234567890123}
     back = parse_case(d, origin=uncertain_case.origin)

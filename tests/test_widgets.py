@@ -588,7 +588,8 @@ def test_the_browsers_rounding_changes_nothing(notebook, tmp_path):
         assert ex.pressure_slip == 0.2
         out = ex.export(tmp_path / "after_echo.xlsx")
         back = trackcalc.load_case(out)
-        assert back.soil.k_c == 5270.0  # not 5300.000000000001
+        # the case's own k_c, exactly (not 5300.000000000001), which is 5.27 kN converted
+        assert back.soil.k_c == case.soil.k_c == pytest.approx(5270.0, rel=1e-14)
         assert back.track.exit_ratio == case.track.exit_ratio  # 1/3, not 0.33
         assert back.soil == case.soil and back.vehicle == case.vehicle
         inputs, about = _inputs(out)
@@ -828,7 +829,7 @@ def test_soil_explorer_exports_a_case_file_and_a_workbook(tmp_path, monkeypatch)
         assert toml == tmp_path / "01_soil.toml" and "download=\"01_soil.toml\"" in (
             ex.export_status.value)
         case = trackcalc.load_case(toml)
-        assert case.soil.n == 0.8 and case.soil.k_c == 5270.0 and case.soil.K == 0.025
+        assert case.soil.n == 0.8 and case.soil.k_c == 5270.0 and case.soil.K == 0.025  # given
         assert case.vehicle == trackcalc.default_case().vehicle
         assert "changed in the soil explorer from 0.70 to 0.80" in toml.read_text()
         book = ex.export()
