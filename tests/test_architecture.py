@@ -58,6 +58,12 @@ def layer_of(module: str) -> int:
     return LAYERS[parts[1]]
 
 
+def _layer_or_none(module: str) -> int | None:
+    """The layer of ``module``, or None if its folder is not in :data:`LAYERS`."""
+    parts = module.split(".")
+    return LAYERS.get("__init__" if len(parts) == 1 else parts[1])
+
+
 def imports_of(path: Path):
     """``(imported module, line, inside a function)`` for every import in a file."""
     return imports_in(path.read_text(encoding="utf-8"), module_name(path),
@@ -166,8 +172,10 @@ def cycles(edges: dict) -> list[list[str]]:
 
 
 def test_every_module_has_a_layer():
-    for mod in graph():
-        layer_of(mod)  # raises KeyError for a folder the architecture does not name
+    unplaced = [mod for mod in graph() if _layer_or_none(mod) is None]
+    assert not unplaced, (f"modules in a folder the layer table (LAYERS) does not name: "
+                          f"{', '.join(unplaced)}; add the folder to LAYERS and to "
+                          "docs/architecture.md")
 
 
 def test_no_upward_import_no_cycle_no_function_level_import():
@@ -208,6 +216,12 @@ def test_import_trackcalc_loads_no_user_interface_library():
 
 def _edges(**kw):
     return {k.replace("__", "."): [(t, 1, lazy) for t, lazy in v] for k, v in kw.items()}
+
+
+def test_checker_finds_a_module_without_a_layer():
+    assert _layer_or_none("trackcalc.reportz.workbook") is None
+    assert _layer_or_none("trackcalc") == LAYERS["__init__"]
+    assert _layer_or_none("trackcalc.models.case") == LAYERS["models"]
 
 
 def test_checker_finds_an_upward_import():

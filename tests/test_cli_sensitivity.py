@@ -68,8 +68,8 @@ def test_correlated_case_warns_on_one_line(capsys, tmp_path):
     path = tmp_path / "corr.toml"
     path.write_text(text, encoding="utf-8")
     code, out, err = run(capsys, path, "--slip", "0.2", "--model", "uniform", "--samples", "16")
-    if code == 2:  # the case-file form of uncertainty is being added to the reader (issue 12)
-        pytest.skip(f"this case reader does not read uncertainty yet: {err.strip()}")
+    # the reader reads uncertain values and [correlation] (issue 12): a user error here
+    # (exit 2) is a regression of the reader or of the command, not a reason to skip
     assert code == 0, err
     lines = [ln for ln in err.splitlines() if ln.startswith("trackcalc: warning:")]
     assert len(lines) == 1 and "assume independent inputs" in lines[0]
