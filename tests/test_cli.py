@@ -164,7 +164,8 @@ def test_lazy_public_api_keeps_its_names():
             "from trackcalc import sweep, load_case, Case, MODELS\n"
             "assert all(hasattr(trackcalc, n) for n in trackcalc.__all__)\n"
             "assert set(trackcalc.__all__) <= set(dir(trackcalc))\n"
-            "assert trackcalc.models.sweep is sweep and trackcalc.soil.__name__\n"
+            "assert trackcalc.models.sweep is sweep\n"
+            "assert trackcalc.iotools.__name__ == 'trackcalc.iotools'\n"  # a layer, on first use
             "print('ok')\n")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.stdout.strip() == "ok", r.stderr

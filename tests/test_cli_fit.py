@@ -5,16 +5,13 @@ import sys
 import tomllib
 
 import pytest
-from trackcalc.soildata import (
-    case_text,
-    read_shear_csv,
-    read_sinkage_csv,
-    sample_records,
-)
 
 import trackcalc
 from trackcalc import load_case
 from trackcalc.cli import main
+from trackcalc.iotools.datafiles import sample_records
+from trackcalc.iotools.records import read_shear_csv, read_sinkage_csv
+from trackcalc.iotools.soiltoml import case_text
 
 SINKAGE = str(sample_records("sinkage"))
 RUBBER = str(sample_records("shear-rubber"))
@@ -176,7 +173,8 @@ def test_bad_options(capsys, tmp_path):
 
 def test_console_entry_point_and_existing_commands(capsys):
     """The real entry point in a fresh interpreter; the fit commands (trackcalc.fitting,
-    trackcalc.soildata) load none of the user-layer libraries (STYLE.md)."""
+    the record readers of trackcalc.iotools) load none of the user-layer libraries
+    (STYLE.md)."""
     code = ("import sys; from trackcalc.cli import main; rc = main(sys.argv[1:]); "
             "print('LOADED', sorted(m for m in ('matplotlib', 'ipywidgets', 'IPython', "
             "'openpyxl') if m in sys.modules)); sys.exit(rc)")

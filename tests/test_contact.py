@@ -1,4 +1,4 @@
-"""Tests of trackcalc.contact: quadrature nodes, eq. 4.25 and the stress integrator.
+"""Tests of trackcalc.equations.contact: quadrature nodes, eq. 4.25 and the stress integrator.
 
 The references are the closed forms of MODEL-NOTES ("Closed forms to test
 against"), written out below in 50-digit ``decimal`` arithmetic so that

@@ -1,4 +1,4 @@
-"""Tests of trackcalc.drive: the friction-drive limit (eq. 4.32, corrected) and R_i."""
+"""Tests of trackcalc.equations.drive: the friction-drive limit (eq. 4.32, corrected) and R_i."""
 
 import math
 

@@ -23,9 +23,11 @@ import numpy as np
 import pytest
 
 import trackcalc
-from trackcalc import excel
 from trackcalc.core.errors import CaseFileError, InputError
+from trackcalc.core.parameters import PARAMETERS
 from trackcalc.iotools import workbook
+from trackcalc.iotools.workbook_reader import read_case_from_workbook, read_workbook
+from trackcalc.models.case import make_run
 
 sys.path.insert(0, __file__.rsplit("/", 1)[0])
 import excel_helpers as xh  # noqa: E402
@@ -51,7 +53,7 @@ def variant_case():
 def default_book(tmp_path_factory):
     """The default case, every model, node sheets at slip 0.2: built once, saved."""
     case = trackcalc.default_case()
-    book = excel.build_workbook(case)
+    book = workbook.build_workbook(case)
     path = tmp_path_factory.mktemp("books") / "default.xlsx"
     book.workbook.save(path)
     return case, book, path
@@ -61,7 +63,7 @@ def default_book(tmp_path_factory):
 def small_book(tmp_path_factory):
     """A uniform-only workbook: quick to edit with openpyxl."""
     path = tmp_path_factory.mktemp("small") / "small.xlsx"
-    return excel.write_workbook(trackcalc.default_case(), path, models="uniform")
+    return workbook.write_workbook(trackcalc.default_case(), path, models="uniform")
 
 
 @pytest.fixture(scope="module")
@@ -75,7 +77,7 @@ def saved(default_book):
 # ---------------------------------------------------------------------------
 
 def test_importing_trackcalc_and_its_excel_module_does_not_load_openpyxl():
-    code = ("import sys, trackcalc, trackcalc.excel; "
+    code = ("import sys, trackcalc, trackcalc.iotools.workbook, trackcalc.iotools.workbook_reader; "
             "print('openpyxl' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)
@@ -93,11 +95,11 @@ def test_sheets_in_order(saved):
 
 
 def test_uniform_only_without_node_sheets(tmp_path):
-    p = excel.write_workbook(trackcalc.default_case(), tmp_path / "u.xlsx", models="uniform",
+    p = workbook.write_workbook(trackcalc.default_case(), tmp_path / "u.xlsx", models="uniform",
                              node_slip=None)
     wb = xh.load_formulas(p)
     assert wb.sheetnames == ["Inputs", "Results", "Charts", "Uniform", "Data", "About"]
-    assert excel.read_workbook(p).node_slip is None
+    assert read_workbook(p).node_slip is None
 
 
 def _input_rows(wb):
@@ -110,13 +112,13 @@ def _input_rows(wb):
 def test_every_input_has_a_row_a_defined_name_and_the_input_style(saved, default_book):
     case = default_book[0]
     rows = _input_rows(saved)
-    keys = [f"{p.table}.{p.key}" for p in trackcalc.case.PARAMETERS]
+    keys = [f"{p.table}.{p.key}" for p in PARAMETERS]
     keys += ["run.models", "run.slip_start", "run.slip_stop", "run.slip_num", "run.node_slip"]
     assert list(rows) == keys
     ws = saved["Inputs"]
-    for p in trackcalc.case.PARAMETERS:
+    for p in PARAMETERS:
         r = rows[f"{p.table}.{p.key}"]
-        name = excel.INPUT_NAMES[f"{p.table}.{p.key}"]
+        name = workbook.INPUT_NAMES[f"{p.table}.{p.key}"]
         assert name == f"in_{p.key}"
         dest = list(saved.defined_names[name].destinations)
         assert dest == [("Inputs", f"$D${r}")], name
@@ -150,7 +152,7 @@ def test_data_validation_of_every_checked_input(saved):
     for dv in ws.data_validations.dataValidation:
         for rng in dv.sqref.ranges:
             covered[rng.coord] = dv
-    spec = {f"{p.table}.{p.key}": p for p in trackcalc.case.PARAMETERS}
+    spec = {f"{p.table}.{p.key}": p for p in PARAMETERS}
     for key, r in rows.items():
         p = spec.get(key)
         ref = f"D{r}"
@@ -396,7 +398,7 @@ def test_about_names_version_case_options_and_equations(saved):
     for s in ("Uniform", "Trapezoidal", "Rigid", "Flexible"):
         assert s in text
     assert "4.30" in text and "4.13–4.18" in text and "equilibrium" in text
-    assert excel.FORMAT_MARKER in text
+    assert workbook.FORMAT_MARKER in text
 
 
 # ---------------------------------------------------------------------------
@@ -472,7 +474,7 @@ def test_node_sheets_agree_with_trackcalc_within_their_stated_tolerance(default_
 
 def test_round_trip_gives_the_same_case(default_book):
     case, _, path = default_book
-    back = excel.read_workbook(path)
+    back = read_workbook(path)
     assert same_case(back.case, case)
     assert back.case.origin == str(path)
     assert back.node_slip == 0.2
@@ -487,10 +489,10 @@ def test_round_trip_of_strings_choices_optional_keys_and_run_options(tmp_path, c
                   remove=("c = ", "phi = "))
     case = trackcalc.load_case(p)
     assert case.soil.c is None and case.track.tilt == 2.0
-    out = excel.write_workbook(case, tmp_path / "b.xlsx", models=["uniform", "trapezoidal"],
+    out = workbook.write_workbook(case, tmp_path / "b.xlsx", models=["uniform", "trapezoidal"],
                                slip=np.linspace(0.0, 0.5, 6), node_slip=0.3)
-    back = excel.read_workbook(out)
-    expected = dataclasses.replace(case, run=trackcalc.case.make_run(
+    back = read_workbook(out)
+    expected = dataclasses.replace(case, run=make_run(
         ["uniform", "trapezoidal"], 0.0, 0.5, 6))
     assert same_case(back.case, expected)
     assert back.case.soil.source == case.soil.source  # long text
@@ -499,8 +501,8 @@ def test_round_trip_of_strings_choices_optional_keys_and_run_options(tmp_path, c
 
 def test_sinkage_override_is_recorded(tmp_path):
     case = trackcalc.default_case()
-    out = excel.write_workbook(case, tmp_path / "b.xlsx", models="uniform", sinkage="chapter")
-    back = excel.read_case_from_workbook(out)
+    out = workbook.write_workbook(case, tmp_path / "b.xlsx", models="uniform", sinkage="chapter")
+    back = read_case_from_workbook(out)
     assert back.track.sinkage == "chapter"
     about = " ".join(str(c.value) for row in xh.load_formulas(out)["About"].iter_rows()
                      for c in row if c.value)
@@ -511,8 +513,8 @@ def test_results_given_are_written_not_recomputed(tmp_path, monkeypatch):
     case = trackcalc.default_case()
     df = trackcalc.sweep(case, ["uniform", "trapezoidal"], [0.1, 0.2, 0.4])
     monkeypatch.setattr(trackcalc.models, "sweep", None)  # a recomputation would fail
-    out = excel.write_workbook(case, tmp_path / "b.xlsx", results=df, node_slip=None)
-    back = excel.read_case_from_workbook(out)
+    out = workbook.write_workbook(case, tmp_path / "b.xlsx", results=df, node_slip=None)
+    back = read_case_from_workbook(out)
     assert back.run.models == ("uniform", "trapezoidal")
     assert (back.run.slip_start, back.run.slip_stop, back.run.slip_num) == (0.1, 0.4, 3)
     ws = xh.load_formulas(out)["Results"]
@@ -524,7 +526,7 @@ def _edit(path, out, values):
     """Set Inputs cells by their defined names with openpyxl, as a script would."""
     wb = xh.load_formulas(path)
     for key, v in values.items():
-        ((sheet, ref),) = wb.defined_names[excel.INPUT_NAMES[key]].destinations
+        ((sheet, ref),) = wb.defined_names[workbook.INPUT_NAMES[key]].destinations
         wb[sheet][ref.replace("$", "")] = v
     wb.save(out)
     return out
@@ -537,11 +539,11 @@ def test_edited_inputs_are_read_back(small_book, tmp_path):
         "track.sinkage": "chapter", "track.tilt": 2, "soil.c": None,
         "run.models": "uniform, rigid", "run.slip_num": 11, "run.slip_stop": 0.5,
         "run.node_slip": None})
-    back = excel.read_workbook(out)
+    back = read_workbook(out)
     want = case.replace(soil__c_a=1550.0, soil__delta=28.0, vehicle__tracks=4,
                         track__sinkage="chapter", track__tilt=2.0)
     want = dataclasses.replace(want, soil=dataclasses.replace(want.soil, c=None),
-                               run=trackcalc.case.make_run(["uniform", "rigid"], 0.0, 0.5, 11))
+                               run=make_run(["uniform", "rigid"], 0.0, 0.5, 11))
     assert same_case(back.case, want)
     assert back.node_slip is None
 
@@ -561,7 +563,7 @@ def test_a_bad_value_gets_the_case_file_message_and_its_cell(small_book, tmp_pat
                                                               message):
     path = _edit(small_book, tmp_path / "bad.xlsx", {key: value})
     with pytest.raises(CaseFileError) as err:
-        excel.read_case_from_workbook(path)
+        read_case_from_workbook(path)
     msg = str(err.value)
     assert "\n" not in msg
     assert msg.startswith(f"{path}: ")
@@ -573,7 +575,7 @@ def test_a_bad_value_gets_the_case_file_message_and_its_cell(small_book, tmp_pat
 def test_a_value_with_its_unit_is_read(small_book, tmp_path):
     path = _edit(small_book, tmp_path / "units.xlsx",
                  {"soil.c_a": "2.2 kPa", "track.width": "450 mm"})
-    back = excel.read_case_from_workbook(path)
+    back = read_case_from_workbook(path)
     assert back.soil.c_a == pytest.approx(2200.0, rel=1e-15)
     assert back.track.width == pytest.approx(0.45, rel=1e-15)
 
@@ -582,7 +584,7 @@ def test_a_formula_typed_into_an_input_needs_its_computed_value(small_book, tmp_
     path = _edit(small_book, tmp_path / "formula.xlsx", {"soil.c_a": "=2000+690"})
     with pytest.raises(CaseFileError, match=r"soil.c_a \(cell Inputs!D\d+\) is a formula with "
                                             "no computed value"):
-        excel.read_case_from_workbook(path)
+        read_case_from_workbook(path)
 
 
 def test_a_workbook_trackcalc_did_not_write_is_refused(tmp_path):
@@ -593,23 +595,23 @@ def test_a_workbook_trackcalc_did_not_write_is_refused(tmp_path):
     wb.save(tmp_path / "other.xlsx")
     with pytest.raises(CaseFileError, match="not a workbook written by trackcalc .it has no "
                                             "Inputs sheet"):
-        excel.read_case_from_workbook(tmp_path / "other.xlsx")
+        read_case_from_workbook(tmp_path / "other.xlsx")
     wb.active.title = "Inputs"
     wb.save(tmp_path / "other2.xlsx")
     with pytest.raises(CaseFileError, match="no 'trackcalc-workbook/1' marker"):
-        excel.read_case_from_workbook(tmp_path / "other2.xlsx")
+        read_case_from_workbook(tmp_path / "other2.xlsx")
 
 
 def test_unreadable_files_are_clear_errors(tmp_path):
     with pytest.raises(CaseFileError, match="no such file"):
-        excel.read_case_from_workbook(tmp_path / "missing.xlsx")
+        read_case_from_workbook(tmp_path / "missing.xlsx")
     (tmp_path / "text.xlsx").write_text("not a zip", encoding="utf-8")
     with pytest.raises(CaseFileError, match=r"not a readable Excel workbook \(\.xlsx\)"):
-        excel.read_case_from_workbook(tmp_path / "text.xlsx")
+        read_case_from_workbook(tmp_path / "text.xlsx")
     with zipfile.ZipFile(tmp_path / "empty.xlsx", "w") as z:
         z.writestr("hello.txt", "hi")
     with pytest.raises(CaseFileError, match="not a readable Excel workbook"):
-        excel.read_case_from_workbook(tmp_path / "empty.xlsx")
+        read_case_from_workbook(tmp_path / "empty.xlsx")
 
 
 # ---------------------------------------------------------------------------
@@ -621,7 +623,7 @@ def test_a_failed_export_leaves_the_old_file_and_no_temporary(tmp_path, monkeypa
     target.write_bytes(b"the old workbook")
     xh.fail_after_saving(monkeypatch)
     with pytest.raises(RuntimeError, match="disk on fire"):
-        excel.write_workbook(trackcalc.default_case(), target, models="uniform")
+        workbook.write_workbook(trackcalc.default_case(), target, models="uniform")
     assert target.read_bytes() == b"the old workbook"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["book.xlsx"]
 
@@ -629,37 +631,37 @@ def test_a_failed_export_leaves_the_old_file_and_no_temporary(tmp_path, monkeypa
 def test_a_failed_export_leaves_no_file(tmp_path, monkeypatch):
     xh.fail_after_saving(monkeypatch)
     with pytest.raises(RuntimeError):
-        excel.write_workbook(trackcalc.default_case(), tmp_path / "new.xlsx", models="uniform")
+        workbook.write_workbook(trackcalc.default_case(), tmp_path / "new.xlsx", models="uniform")
     assert list(tmp_path.iterdir()) == []
 
 
 def test_a_bad_case_leaves_no_file(tmp_path):
     with pytest.raises(InputError, match="unknown model 'tracked'"):
-        excel.write_workbook(trackcalc.default_case(), tmp_path / "b.xlsx", models="tracked")
+        workbook.write_workbook(trackcalc.default_case(), tmp_path / "b.xlsx", models="tracked")
     with pytest.raises(CaseFileError, match="node_slip = 2 must be a number in"):
-        excel.write_workbook(trackcalc.default_case(), tmp_path / "b.xlsx", node_slip=2)
+        workbook.write_workbook(trackcalc.default_case(), tmp_path / "b.xlsx", node_slip=2)
     assert list(tmp_path.iterdir()) == []
 
 
 def test_an_existing_workbook_is_replaced(tmp_path):
     target = tmp_path / "book.xlsx"
     target.write_bytes(b"old")
-    assert excel.write_workbook(trackcalc.default_case(), target, models="uniform") == target
-    assert excel.read_case_from_workbook(target).soil.c_a == 2690.0
+    assert workbook.write_workbook(trackcalc.default_case(), target, models="uniform") == target
+    assert read_case_from_workbook(target).soil.c_a == 2690.0
 
 
 def test_unwritable_paths_are_one_line_errors(tmp_path, monkeypatch):
     case = trackcalc.default_case()
     with pytest.raises(CaseFileError, match="folder .* does not exist"):
-        excel.write_workbook(case, tmp_path / "no" / "such" / "book.xlsx", models="uniform")
+        workbook.write_workbook(case, tmp_path / "no" / "such" / "book.xlsx", models="uniform")
     (tmp_path / "file").write_text("x", encoding="utf-8")
     with pytest.raises(CaseFileError, match="does not exist"):
-        excel.write_workbook(case, tmp_path / "file" / "book.xlsx", models="uniform")
+        workbook.write_workbook(case, tmp_path / "file" / "book.xlsx", models="uniform")
     with pytest.raises(CaseFileError, match="must end in .xlsx"):
-        excel.write_workbook(case, tmp_path / "book.xls", models="uniform")
+        workbook.write_workbook(case, tmp_path / "book.xls", models="uniform")
     (tmp_path / "dir.xlsx").mkdir()
     with pytest.raises(CaseFileError, match="it is a folder"):
-        excel.write_workbook(case, tmp_path / "dir.xlsx", models="uniform")
+        workbook.write_workbook(case, tmp_path / "dir.xlsx", models="uniform")
 
     from openpyxl import Workbook
 
@@ -668,7 +670,7 @@ def test_unwritable_paths_are_one_line_errors(tmp_path, monkeypatch):
 
     monkeypatch.setattr(Workbook, "save", denied)
     with pytest.raises(CaseFileError) as err:
-        excel.write_workbook(case, tmp_path / "book.xlsx", models="uniform")
+        workbook.write_workbook(case, tmp_path / "book.xlsx", models="uniform")
     assert str(err.value) == f"cannot write {tmp_path / 'book.xlsx'}: Permission denied"
     assert not (tmp_path / "book.xlsx").exists()
 
@@ -687,20 +689,20 @@ def recalculated(default_book, tmp_path_factory):
     """Every test workbook, recalculated by LibreOffice in one run."""
     xh.require_soffice()
     folder = tmp_path_factory.mktemp("lo-in")
-    books = {"default": default_book[1], "variant": excel.build_workbook(variant_case(),
+    books = {"default": default_book[1], "variant": workbook.build_workbook(variant_case(),
                                                                          node_slip=0.5),
-             "soil_wong": excel.build_workbook(soil_wong_case(), node_slip=0.2)}
+             "soil_wong": workbook.build_workbook(soil_wong_case(), node_slip=0.2)}
     paths = {}
     for name, book in books.items():
         paths[name] = folder / f"{name}.xlsx"
         book.workbook.save(paths[name])
     # inputs and slips edited with openpyxl, as a user's script would (a smaller book:
     # openpyxl takes seconds to load and save the full one)
-    small = excel.build_workbook(trackcalc.default_case(), models=["uniform", "rigid"])
+    small = workbook.build_workbook(trackcalc.default_case(), models=["uniform", "rigid"])
     small.workbook.save(folder / "to_edit.xlsx")
     wb = xh.load_formulas(folder / "to_edit.xlsx")
     for key, v in EDIT.items():
-        ((sheet, ref),) = wb.defined_names[excel.INPUT_NAMES[key]].destinations
+        ((sheet, ref),) = wb.defined_names[workbook.INPUT_NAMES[key]].destinations
         wb[sheet][ref.replace("$", "")] = v
     ws = wb["Uniform"]
     first = int(re.sub(r"\D", "", ws.freeze_panes))
@@ -710,11 +712,11 @@ def recalculated(default_book, tmp_path_factory):
     wb.save(paths["edited"])
     # the soil's own shear and Wong's internal resistance, with c, phi and the speed
     # edited: the named cells shear_cohesion, shear_angle, internal_resistance_wong follow
-    small = excel.build_workbook(soil_wong_case(), models=["uniform", "rigid"])
+    small = workbook.build_workbook(soil_wong_case(), models=["uniform", "rigid"])
     small.workbook.save(folder / "soil_to_edit.xlsx")
     wb = xh.load_formulas(folder / "soil_to_edit.xlsx")
     for key, v in SOIL_EDIT.items():
-        ((sheet, ref),) = wb.defined_names[excel.INPUT_NAMES[key]].destinations
+        ((sheet, ref),) = wb.defined_names[workbook.INPUT_NAMES[key]].destinations
         wb[sheet][ref.replace("$", "")] = v
     paths["soil_edited"] = folder / "soil_edited.xlsx"
     wb.save(paths["soil_edited"])
@@ -742,7 +744,7 @@ RUN_SLIPS = [k * 25 / 1000 for k in range(25)]  # 0, 0.025, ..., 0.6
 def _lookup_book():
     """The default run (uniform live, trapezoidal values) with a sheet that looks every slip
     up, exactly (``FALSE``), as the decimal typed into a formula: ``VLOOKUP(0.1, ...)``."""
-    book = excel.build_workbook(trackcalc.default_case(), models=["uniform", "trapezoidal"],
+    book = workbook.build_workbook(trackcalc.default_case(), models=["uniform", "trapezoidal"],
                                 node_slip=None)
     wb = book.workbook
     first = int(re.sub(r"\D", "", wb["Uniform"].freeze_panes))
@@ -851,7 +853,7 @@ def test_an_edited_input_changes_the_results_as_trackcalc_predicts(recalculated,
     _, values, files = recalculated
     case = default_book[0]
     edited = case.replace(**{k.replace(".", "__"): v for k, v in EDIT.items()})
-    edited = dataclasses.replace(edited, run=trackcalc.case.make_run(["uniform", "rigid"], 0.0,
+    edited = dataclasses.replace(edited, run=make_run(["uniform", "rigid"], 0.0,
                                                                      0.6, 25))
     df = trackcalc.sweep(edited, "uniform", EDITED_SLIPS)
     wb = values["edited"]
@@ -867,7 +869,7 @@ def test_an_edited_input_changes_the_results_as_trackcalc_predicts(recalculated,
     assert wb["Inputs"]["B4"].value.startswith("Inputs edited since export")
     assert wb["Rigid"]["B3"].value.startswith("Inputs edited since export")
     # and the workbook a spreadsheet program saved reads back as the edited case
-    back = excel.read_case_from_workbook(files["edited"])
+    back = read_case_from_workbook(files["edited"])
     for table, d in edited.to_dict().items():
         got = back.to_dict()[table]
         for k, v in d.items():
@@ -893,7 +895,7 @@ def test_soil_shear_and_wong_workbook_recalculates_as_trackcalc(recalculated):
     assert got["shear_cohesion"] == case.soil.c and got["shear_angle"] == case.soil.phi
     assert got["internal_resistance_wong"] == pytest.approx(R_in, rel=1e-12)
     edited = case.replace(**{k.replace(".", "__"): v for k, v in SOIL_EDIT.items()})
-    edited = dataclasses.replace(edited, run=trackcalc.case.make_run(["uniform", "rigid"], 0.0,
+    edited = dataclasses.replace(edited, run=make_run(["uniform", "rigid"], 0.0,
                                                                      0.6, 25))
     df = trackcalc.sweep(edited, "uniform")
     ws = values["soil_edited"]["Uniform"]
@@ -904,6 +906,6 @@ def test_soil_shear_and_wong_workbook_recalculates_as_trackcalc(recalculated):
     assert trackcalc.sweep(without_c_a, "uniform").equals(df)
     before = trackcalc.sweep(case, "uniform")
     assert np.all(np.abs(df.drawbar_pull_N.to_numpy() - before.drawbar_pull_N.to_numpy()) > 5)
-    back = excel.read_case_from_workbook(files["soil_edited"])
+    back = read_case_from_workbook(files["soil_edited"])
     assert (back.track.shear, back.track.internal_resistance_rule) == ("soil", "wong")
     assert back.vehicle.speed == pytest.approx(5.0, rel=1e-14)

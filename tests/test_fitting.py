@@ -4,7 +4,7 @@ Noise-free records must give their parameters back to 1e-8; noisy ones
 (seeded) must fall inside the reported 95 % intervals at the stated rate;
 the two-plate closed form must agree with the joint fit; and the warnings
 must fire where the data cannot support a result.  The slider explorer of
-trackcalc.soil_widgets, which draws these curves, is tested at the end.
+trackcalc.ui.soil_widgets, which draws these curves, is tested at the end.
 """
 
 import inspect
@@ -17,7 +17,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy import stats
 
-from trackcalc import fitting, soildata
+from trackcalc import fitting
 from trackcalc.core.errors import InputError
 from trackcalc.equations.soil import (
     bekker_pressure,
@@ -37,6 +37,9 @@ from trackcalc.fitting import (
     fit_shear_joint,
     fit_sinkage,
 )
+from trackcalc.iotools.datafiles import sample_records
+from trackcalc.iotools.records import read_shear_csv, read_sinkage_csv
+from trackcalc.iotools.terrain import terrain_values
 
 RTOL = 1e-8  # the issue's recovery tolerance for noise-free records
 SINKAGES = np.linspace(0.004, 0.08, 20)
@@ -63,7 +66,7 @@ def shear_records(c, angle, K, surface="rubber", pressures=PRESSURES, j=DISPLACE
 
 def bekker_sets():
     """Every Bekker set of trackcalc/data/terrain_values.csv."""
-    return [(t["id"], t["k_c"], t["k_phi"], t["n"]) for t in soildata.terrain_values()]
+    return [(t["id"], t["k_c"], t["k_phi"], t["n"]) for t in terrain_values()]
 
 
 # ---------------------------------------------------------------------------
@@ -459,8 +462,8 @@ def test_plate_fit_is_equivariant_in_the_pressure_unit(k, n, scale):
 
 
 # ---------------------------------------------------------------------------
-# documentation (the layering, no matplotlib or ipywidgets in fitting and
-# soildata, is checked by tests/test_cli_fit.py in the subprocess it runs)
+# documentation (the layering, no matplotlib or ipywidgets in fitting and the
+# record readers, is checked by tests/test_cli_fit.py in the subprocess it runs)
 
 
 PUBLIC = [fitting.fit_pressure_sinkage, fitting.fit_bekker, fitting.bekker_two_plate,
@@ -485,7 +488,7 @@ def test_every_parameter_has_a_unit_in_brackets(func):
 
 
 # ---------------------------------------------------------------------------
-# the slider explorer (trackcalc.soil_widgets, user layer)
+# the slider explorer (trackcalc.ui.soil_widgets, user layer)
 
 
 @pytest.fixture
@@ -539,8 +542,8 @@ def test_explorer_with_records_and_steel():
     pytest.importorskip("ipywidgets")
     from trackcalc.ui.soil_widgets import SoilCurveExplorer
 
-    sink = soildata.read_sinkage_csv(soildata.sample_records("sinkage"))
-    steel = soildata.read_shear_csv(soildata.sample_records("shear-steel"))
+    sink = read_sinkage_csv(sample_records("sinkage"))
+    steel = read_shear_csv(sample_records("shear-steel"))
     fit_s, fit_t = sink.fit(), steel.fit(surface="steel")
     soil = {**fit_s.soil, **fit_t.soil, "K": fit_t.K["K"]}
     ex = SoilCurveExplorer(soil, sinkage=sink, shear=steel, surface="steel")

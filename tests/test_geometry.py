@@ -1,4 +1,4 @@
-"""Tests of trackcalc.geometry: the flexible track's geometry (eqs. 4.13-4.18, 4.21).
+"""Tests of trackcalc.equations.geometry: the flexible track's geometry (eqs. 4.13-4.18, 4.21).
 
 References are the chapter's formulas written out here with ``math`` and an
 independent construction of Figure 4.4 in plane coordinates (x rearward, y

@@ -130,10 +130,10 @@ def test_parameter_and_by_key_find_the_entries():
         by_key("nope")
 
 
-def test_old_import_path_still_reaches_the_registry():
-    import trackcalc.case as old
-
-    assert old.PARAMETERS is PARAMETERS and old.parameter is parameter
+def test_the_registry_is_reached_at_its_one_home():
+    """The pre-layer path to the registry is gone (tests/test_no_old_paths.py): the registry
+    is core.parameters, and the names of this module are its own."""
+    assert registry.PARAMETERS is PARAMETERS and registry.parameter is parameter
 
 
 # ---------------------------------------------------------------------------

@@ -1,4 +1,4 @@
-"""Tests of trackcalc.plotting: the plotted data are the sweep's, in display units."""
+"""Tests of trackcalc.ui.plotting: the plotted data are the sweep's, in display units."""
 
 import io
 import subprocess
@@ -12,6 +12,12 @@ from hypothesis import given, reject, settings
 from hypothesis import strategies as st
 
 import trackcalc
+from trackcalc.equations.soil import (
+    bekker_pressure,
+    rubber_friction_limit,
+    shear_stress_development,
+)
+from trackcalc.ui import plotting as ui_plotting
 from trackcalc.ui.plotting import (
     MODEL_COLOURS,
     PERFORMANCE_QUANTITIES,
@@ -302,7 +308,7 @@ def test_flexible_lines_peak_under_the_wheels(case):
     exit_p = 1e3 * p[-2]
     s = case.soil
     assert exit_p == pytest.approx(
-        trackcalc.soil.bekker_pressure(row["exit_sinkage_m"], s.k_c, s.k_phi, s.n,
+        bekker_pressure(row["exit_sinkage_m"], s.k_c, s.k_phi, s.n,
                                        case.track.width), rel=1e-4)  # straight extension on the arc
 
 
@@ -311,8 +317,8 @@ def test_flat_shear_line(case):
     x_p, _ = pressure_line_data(case, "uniform", 0.2)
     np.testing.assert_array_equal(x, x_p)  # both from the same contact_line_data call: exact
     s, p = case.soil, case.track_load / (case.track.width * case.track.contact_length)
-    expected = trackcalc.soil.shear_stress_development(
-        trackcalc.soil.rubber_friction_limit(p, s.c_a, s.delta), 0.2 * x[1:-1], s.K) / 1e3
+    expected = shear_stress_development(
+        rubber_friction_limit(p, s.c_a, s.delta), 0.2 * x[1:-1], s.K) / 1e3
     np.testing.assert_allclose(tau[2:-2], expected[1:-1], rtol=1e-12)
     assert tau[0] == tau[1] == 0.0 and tau[-1] == 0.0
 
@@ -494,7 +500,7 @@ def test_plot_track_shape_options(case):
                                              (4.99, 2.0), (7.0, 5.0), (12.0, 10.0),
                                              (260.0, 200.0), (np.inf, 1.0)])
 def test_nice_exaggeration(value, expected):
-    assert trackcalc.plotting._nice_at_most(value) == expected
+    assert ui_plotting._nice_at_most(value) == expected
 
 
 @pytest.mark.parametrize("view, factor", [("true", 1.0), ("exaggerated", None)])
@@ -629,7 +635,7 @@ def test_plot_coulomb_lines_are_the_chapters_equations(bevameter):
     ((0.0, 1.5), (-2e-19, 1.5), (-2e-19, 1.5), (0.0, 1.5)),  # round-off on the edge: keep
 ])
 def test_held_range(shown, wanted, data, expected):
-    assert trackcalc.plotting.held_range(shown, wanted, data) == expected
+    assert ui_plotting.held_range(shown, wanted, data) == expected
 
 
 def test_follow_lines_keeps_the_ticks_for_small_changes():
@@ -654,9 +660,9 @@ def test_set_pressure_limits_hold(case):
     for model, line in lines.items():
         d = contact_line_data(heavier, model, 0.2)
         line.set_data(d["x"], d["pressure"])
-    trackcalc.plotting.set_pressure_limits(ax, lines.values(), hold=True)
+    ui_plotting.set_pressure_limits(ax, lines.values(), hold=True)
     assert (ax.get_xlim(), ax.get_ylim()) == before
-    trackcalc.plotting.set_pressure_limits(ax, lines.values())  # without hold: exact fit
+    ui_plotting.set_pressure_limits(ax, lines.values())  # without hold: exact fit
     assert ax.get_ylim()[1] > before[1][1]
     plt.close(fig)
 

@@ -1,4 +1,4 @@
-"""Tests of trackcalc.pressure: eqs. 4.3-4.6, weight transfer and partial contact.
+"""Tests of trackcalc.equations.pressure: eqs. 4.3-4.6, weight transfer and partial contact.
 
 Equilibrium is checked independently of the package's own algebra: the load
 and the centroid of every distribution are integrated with

@@ -1,4 +1,5 @@
-"""Tests of trackcalc.profiles: the rigid track with tilt and the flexible track on wheels.
+"""Tests of trackcalc.equations.profiles: the rigid track with tilt and the flexible track on
+wheels.
 
 References, written out here and never taken from a package helper:
 

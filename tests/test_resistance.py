@@ -1,4 +1,5 @@
-"""Tests of trackcalc.resistance: eq. 4.30, compaction work, Bekker's rigid wheel (4.19, 4.20).
+"""Tests of trackcalc.equations.resistance: eq. 4.30, compaction work, Bekker's rigid wheel
+(4.19, 4.20).
 
 References: the printed equations written out with ``math``, Bekker's
 rigid-wheel compaction resistance (MODEL-NOTES closed forms; Wong 2008,

@@ -1,4 +1,4 @@
-"""Tests of trackcalc.soil: Bekker (eq. 2.1), Mohr-Coulomb (eq. 2.11), eqs. 4.1, 4.2.
+"""Tests of trackcalc.equations.soil: Bekker (eq. 2.1), Mohr-Coulomb (eq. 2.11), eqs. 4.1, 4.2.
 
 References are written out here with the ``math`` module from the printed
 equations (MODEL-NOTES, equation map), never built with package helpers.

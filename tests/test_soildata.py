@@ -1,4 +1,5 @@
-"""Soil data (trackcalc.soildata): named soils, Table 4.1, bevameter CSV records, case files.
+"""Soil data (trackcalc.iotools: terrain, records, soiltoml): named soils, Table 4.1, bevameter
+CSV records, case files.
 
 Bad records must name the file, the line and the column; the published
 values must match their sources; a published parameter set and a fitted
@@ -16,24 +17,22 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from trackcalc.soildata import (
-    RecordFileError,
-    case_text,
-    fit_soil_toml,
-    list_soils,
-    named_soil,
-    read_shear_csv,
-    read_sinkage_csv,
-    sample_records,
-    soil_toml,
-    table_4_1,
-    table_4_1_at,
-)
 
 import trackcalc
-from trackcalc import CaseFileError, InputError, load_case, soildata
+from trackcalc import CaseFileError, InputError, load_case
 from trackcalc.core.parameters import PARAMETERS
 from trackcalc.fitting import SOIL_N_RANGE
+from trackcalc.iotools.datafiles import DATA_FILES, sample_records
+from trackcalc.iotools.records import RecordFileError, read_shear_csv, read_sinkage_csv
+from trackcalc.iotools.soiltoml import case_text, fit_soil_toml, soil_toml
+from trackcalc.iotools.terrain import (
+    list_soils,
+    named_soil,
+    table_4_1,
+    table_4_1_at,
+    table_4_1_range,
+    terrain_values,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE_DATA = ROOT / "data"
@@ -73,7 +72,7 @@ def test_named_soils_carry_the_published_values_in_si(soil_id):
 
 
 def test_every_row_has_a_source_and_the_table_is_complete():
-    rows = soildata.terrain_values()
+    rows = terrain_values()
     assert len(rows) == len(list_soils()) == 23
     assert all(r["source"] for r in rows)
     assert {r["id"] for r in rows} >= set(PUBLISHED)
@@ -85,7 +84,7 @@ def test_every_row_has_a_source_and_the_table_is_complete():
 
 
 def test_soil_n_range_is_that_of_wongs_table():
-    ns = [r["n"] for r in soildata.terrain_values() if r["id"].startswith("wong-")]
+    ns = [r["n"] for r in terrain_values() if r["id"].startswith("wong-")]
     assert SOIL_N_RANGE == (min(ns), max(ns))
 
 
@@ -121,7 +120,7 @@ def test_table_4_1_is_not_extrapolated(w):
 
 def test_case_parameter_range_is_the_tables():
     p = next(p for p in PARAMETERS if p.key == "table_4_1_water_content")
-    assert (p.lo, p.hi) == soildata.table_4_1_range()
+    assert (p.lo, p.hi) == table_4_1_range()
 
 
 # ---------------------------------------------------------------------------
@@ -295,7 +294,7 @@ def test_data_files_are_documented_and_shipped():
     files = sorted(p.name for p in PACKAGE_DATA.iterdir() if p.suffix in (".csv", ".toml"))
     for name in files + ["make_sample_records.py"]:
         assert name in readme, name
-    for name in soildata.DATA_FILES.values():
+    for name in DATA_FILES.values():
         assert (PACKAGE_DATA / name).is_file()
     pyproject = tomllib.loads((ROOT / "pyproject.toml").read_text())
     setup = pyproject["tool"]["setuptools"]
