@@ -2,14 +2,17 @@
 
 Run from the repository root::
 
-    python bench/compare_refactor.py --before 5a5cba7          # this tree against 5a5cba7
+    python bench/compare_refactor.py --before e55e2fa          # this tree against e55e2fa
     python bench/compare_refactor.py --dump out.pkl             # only dump this tree
 
 The script checks out ``--before`` in a temporary ``git worktree``, runs the
 dump below on it (in a subprocess, with that tree first on ``sys.path``) and
-on this tree, and compares the two. It uses only the public API and the
-import paths that users had at 5a5cba7 (``trackcalc.soildata``,
-``trackcalc.excel``, ...), so the same code runs on both trees.
+on this tree, and compares the two. It uses only the public API and import
+paths that every tree since the layered layout (dce9085) has: the layer
+modules (``trackcalc.iotools.records``, ``.soiltoml``, ``.datafiles``), and
+the workbook through :func:`room`, which takes it from ``trackcalc.reports``
+where a tree has that layer and from ``trackcalc.iotools`` where not, so the
+same code runs on both trees.
 
 What is dumped, for the default case and eleven variants (soft and stiff
 soil, K = 1 mm, n = 1.1, a hitch and an offset centre of gravity, a fixed
@@ -58,6 +61,24 @@ MODELS = ["uniform", "trapezoidal", "rigid", "flexible"]
 ODD_SLIPS = [0.0, 0.013, 0.05, 0.111, 0.2, 0.37, 0.6]
 
 
+def room(name: str):
+    """The module ``name`` (workbook, fieldbook, bandsheet, tables) of the tree imported.
+
+    ``trackcalc.reports.<name>`` where the tree has a reports layer, else
+    ``trackcalc.iotools.<name>`` (e55e2fa and the trees before it).  An import
+    error inside the module itself is raised, not taken for a missing layer.
+    """
+    import importlib
+
+    for layer in ("reports", "iotools"):
+        try:
+            return importlib.import_module(f"trackcalc.{layer}.{name}")
+        except ModuleNotFoundError as exc:
+            if exc.name not in (f"trackcalc.{layer}", f"trackcalc.{layer}.{name}"):
+                raise
+    raise ModuleNotFoundError(f"neither trackcalc.reports.{name} nor trackcalc.iotools.{name}")
+
+
 def _frame(df):
     return {"columns": list(df.columns), "dtypes": [str(t) for t in df.dtypes],
             "data": {c: df[c].to_numpy() for c in df.columns}}
@@ -101,7 +122,12 @@ def dump() -> dict:
     import openpyxl
 
     import trackcalc
-    from trackcalc import cli, excel, soildata
+    from trackcalc import cli
+    from trackcalc.iotools.datafiles import sample_records
+    from trackcalc.iotools.records import read_shear_csv, read_sinkage_csv
+    from trackcalc.iotools.soiltoml import fit_soil_toml
+
+    workbook = room("workbook")
 
     warnings.simplefilter("ignore")
     out: dict = {}
@@ -124,25 +150,25 @@ def dump() -> dict:
                     except trackcalc.TrackcalcError as exc:
                         out[key] = f"{type(exc).__name__}: {exc}"
     # fits of the shipped sample records
-    sink = soildata.read_sinkage_csv(soildata.sample_records("sinkage"))
+    sink = read_sinkage_csv(sample_records("sinkage"))
     for joint in (True, False):
         fit = sink.fit(joint=joint)
         out[f"fit/sinkage/joint={joint}"] = {"fit": _fits(fit)}
         if joint:
-            out[f"fit/sinkage/joint={joint}"]["toml"] = soildata.fit_soil_toml(fit)
+            out[f"fit/sinkage/joint={joint}"]["toml"] = fit_soil_toml(fit)
     for kind, surface in (("shear-rubber", "rubber"), ("shear-steel", "steel")):
-        rec = soildata.read_shear_csv(soildata.sample_records(kind))
+        rec = read_shear_csv(sample_records(kind))
         for method in ("peaks", "joint"):
             fit = rec.fit(surface=surface, method=method)
-            out[f"fit/{kind}/{method}"] = {"fit": _fits(fit), "toml": soildata.fit_soil_toml(fit)}
+            out[f"fit/{kind}/{method}"] = {"fit": _fits(fit), "toml": fit_soil_toml(fit)}
     # the workbook, cell by cell
     with tempfile.TemporaryDirectory() as tmp:
         for vname in ("default", "hitch_cg", "okello"):
             case = base.replace(**VARIANTS[vname]) if VARIANTS[vname] else base
             for sinkage in (None, "chapter"):
                 path = Path(tmp) / f"{vname}.xlsx"
-                book = excel.build_workbook(case, sinkage=sinkage)
-                excel.write_workbook(case, path, sinkage=sinkage)
+                book = workbook.build_workbook(case, sinkage=sinkage)
+                workbook.write_workbook(case, path, sinkage=sinkage)
                 wb = openpyxl.load_workbook(path)
                 cells = {}
                 for ws in wb.worksheets:

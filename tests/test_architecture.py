@@ -31,7 +31,6 @@ LAYERS = {
     "iotools": 5,
     "ui": 6,
     "cli": 7,
-    "_compat": 8,  # the old import paths, answered on demand
     "__init__": 8,  # the public API
 }
 
@@ -264,5 +263,5 @@ def test_every_layer_is_installed():
         "tool"]["setuptools"]["packages"])
     folders = {module_name(p) for p in PACKAGE.rglob("__init__.py")}
     assert folders <= listed, sorted(folders - listed)
-    assert set(LAYERS) - {"cli", "_compat", "__init__"} <= {f.split(".")[1] for f in folders
+    assert set(LAYERS) - {"cli", "__init__"} <= {f.split(".")[1] for f in folders
                                                               if "." in f}

@@ -20,7 +20,6 @@ This module is the public API on top of them.
 
 from typing import TYPE_CHECKING
 
-from . import _compat
 from .core.errors import (
     CaseFileError,
     InputError,
@@ -36,8 +35,6 @@ if TYPE_CHECKING:  # the names below are imported on first use (__getattr__)
     from .iotools.load import load_case
     from .iotools.traction import read_traction_records
     from .models import MODELS, RESULT_COLUMNS, Case, contact_profile, sweep
-
-_compat.install()
 
 __all__ = [
     "Case", "default_case", "default_case_text", "load_case", "parse_case", "sweep",
@@ -77,7 +74,7 @@ def __getattr__(name):
         value = getattr(importlib.import_module(f"{__name__}.{_LAZY[name]}"), name)
         globals()[name] = value  # looked up once
         return value
-    if name in _SUBPACKAGES or name in _compat.MOVED:  # trackcalc.soil, ...: the old paths
+    if name in _SUBPACKAGES:  # trackcalc.models, ...: a layer, imported on first use
         return importlib.import_module(f"{__name__}.{name}")
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 

@@ -26,7 +26,7 @@ calculation sheet that an engineer can open, read, check and recalculate:
     version, date, case, options, and the equations each sheet implements.
 
 :func:`read_case_from_workbook` reads the Inputs sheet of such a workbook
-(possibly edited) back into a :class:`~trackcalc.case.Case`, with the same
+(possibly edited) back into a :class:`~trackcalc.models.case.Case`, with the same
 checks and messages as a case file.  The layout is described in
 ``docs/excel.md``.
 

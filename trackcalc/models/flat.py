@@ -120,7 +120,7 @@ def uniform_track(case: Case, slip):
 def linear_nodes(case: Case, xcp, t, w):
     """Nodes of the flat contact loaded by the straight line centred at ``xcp``.
 
-    Returns the loaded part (:class:`~trackcalc.pressure.LinearContact`) and
+    Returns the loaded part (:class:`~trackcalc.equations.pressure.LinearContact`) and
     the arc length from first contact, quadrature weights and pressure at the
     nodes, with a trailing node axis.
     """

@@ -866,7 +866,7 @@ def rigid_track(case: Case, slip, sinkage: str | None = None):
     A flat contact of length L, sinkage :math:`z = z_f + u\sin\beta` a
     distance u behind its front end, Bekker's pressure at the local sinkage
     and :math:`j = \ell - (1-i)x`.  Gross thrust, vertical force and pressure
-    resistance come from :func:`~trackcalc.contact.integrate_contact_stresses`;
+    resistance come from :func:`~trackcalc.equations.contact.integrate_contact_stresses`;
     the external resistance adds the compaction down to the front sinkage,
     so that it equals :math:`b k z_{rear}^{n+1}/(n+1)`.
 
@@ -912,7 +912,7 @@ def flexible_track(case: Case, slip, sinkage: str | None = None):
 
     Notes
     -----
-    The profile of :func:`trackcalc.profiles.flexible_profile`; Bekker's
+    The profile of :func:`trackcalc.equations.profiles.flexible_profile`; Bekker's
     pressure at the local sinkage, zero where the span rises above the
     surface; forces of eqs. 4.22, 4.23 and 4.31 in one angle convention.
     The sinkage modes are those of :func:`rigid_track`, the moment taken

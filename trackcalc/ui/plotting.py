@@ -1,9 +1,9 @@
 """Plots of a slip sweep, of the stresses along the track and of its shape (user layer).
 
-Not imported by ``import trackcalc``: ``from trackcalc import plotting``
+Not imported by ``import trackcalc``: ``from trackcalc.ui import plotting``
 loads matplotlib.  Every function draws on the axes it is given (or on a new
 figure) and returns the artists it made, keyed so that a caller, such as
-:class:`trackcalc.widgets.ModelExplorer`, can update them in place with
+:class:`trackcalc.ui.widgets.ModelExplorer`, can update them in place with
 ``set_ydata``/``set_data`` instead of redrawing.  Values are plotted in
 display units (kN, kPa, mm, %); the data stay in SI.
 

@@ -6,7 +6,7 @@ eqs. 2.6, 2.11 for steel grousers) and keeps two plots up to date: pressure
 against sinkage for each plate size, and shear stress against displacement
 for each normal pressure, drawn over the bevameter records.  The notebook
 ``01_soil_characterisation.ipynb`` uses it to show how each parameter shapes
-the curves.  The curves come from :mod:`trackcalc.soil`; nothing here is an
+the curves.  The curves come from :mod:`trackcalc.equations.soil`; nothing here is an
 equation of its own.
 
 Setting ``explorer.sliders["n"].value`` in plain Python runs the same
@@ -145,8 +145,8 @@ class SoilCurveExplorer(_Explorer):
 
     Notes
     -----
-    A slider change recomputes the curves with :func:`trackcalc.soil.bekker_pressure`
-    (eq. 2.1) and :func:`trackcalc.soil.shear_stress_development` of the
+    A slider change recomputes the curves with :func:`trackcalc.equations.soil.bekker_pressure`
+    (eq. 2.1) and :func:`trackcalc.equations.soil.shear_stress_development` of the
     Coulomb limit (eqs. 2.11 or 4.1 with 2.6 or 4.2) and moves the lines with
     ``set_ydata``.  A slider the user has not moved keeps its exact starting
     value (the browser's rounding to the step is not a move,

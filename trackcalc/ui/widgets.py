@@ -2,10 +2,10 @@
 
 :class:`ModelExplorer` puts sliders on the soil, vehicle and track
 parameters of a case and keeps two figures up to date: the slip sweep
-(:func:`trackcalc.plotting.plot_performance`) and, below it with its own
+(:func:`trackcalc.ui.plotting.plot_performance`) and, below it with its own
 slip slider, the panels the caller chooses — the contact pressure or the
-shear stress along the track (:func:`trackcalc.plotting.plot_contact_distribution`)
-and the deformed track over the soil (:func:`trackcalc.plotting.plot_track_shape`).
+shear stress along the track (:func:`trackcalc.ui.plotting.plot_contact_distribution`)
+and the deformed track over the soil (:func:`trackcalc.ui.plotting.plot_track_shape`).
 Optional controls (``extra=``) set the tilt of the rigid and flexible tracks
 (or leave it to the weight transfer), the exit-angle rule and ratio, and
 the sinkage mode.  The logic needs no kernel: setting
@@ -934,7 +934,7 @@ class ModelExplorer(_Explorer):
         ``{model: Line2D}`` of the pressure and shear-stress panels (empty
         without them); their axes are :attr:`pressure_ax`, :attr:`shear_ax`
     shape_artists : TrackShapeArtists or None
-        the artists of the shape panel (:func:`trackcalc.plotting.draw_track_shape`)
+        the artists of the shape panel (:func:`trackcalc.ui.plotting.draw_track_shape`)
     views : dict
         ``{"performance": widget, "panels": widget}``: the ipympl canvases,
         or PNG images without ipympl
@@ -973,7 +973,7 @@ class ModelExplorer(_Explorer):
     (``set_data``, a wheel's ``center``); the figures are never rebuilt,
     their limits stay while they still suit the data, and a figure whose
     axes did not change is redrawn by blitting the moving artists
-    (:class:`trackcalc.plotting.FastRedraw`).  Changes from the browser are
+    (:class:`trackcalc.ui.plotting.FastRedraw`).  Changes from the browser are
     gathered: a burst of steps gives one update with the last values.
 
     A :class:`~trackcalc.TrackcalcError` from the case check or the solve
@@ -1274,7 +1274,7 @@ class ModelExplorer(_Explorer):
         Returns
         -------
         pathlib.Path or None
-            the workbook written (:func:`trackcalc.excel.write_workbook`,
+            the workbook written (:func:`trackcalc.iotools.workbook.write_workbook`,
             the node-by-node sheets at the panels' slip), or None if it
             could not be: :attr:`export_status` says why
         """
