@@ -40,12 +40,7 @@ MODELS = ["uniform", "trapezoidal"]
 
 
 @pytest.fixture
-def case():
-    return trackcalc.default_case()
-
-
-@pytest.fixture
-def df(case):
+def df(case):  # case: the default case, from conftest.py
     return trackcalc.sweep(case, MODELS)
 
 
