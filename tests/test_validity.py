@@ -36,7 +36,7 @@ def test_static_sinkage_is_bekker_under_the_mean_pressure(base):
     p = base.track_load / (tr.width * tr.contact_length)
     expected = (p / (s.k_c / tr.width + s.k_phi)) ** (1.0 / s.n)  # eq. 2.1 inverted
     assert static_sinkage(base) == pytest.approx(expected, rel=1e-14)
-    assert check_load_bearing(base) == static_sinkage(base)
+    assert check_load_bearing(base) == static_sinkage(base)  # it returns that call's value
 
 
 @pytest.mark.parametrize("model", MODELS)
