@@ -190,10 +190,15 @@ REGISTRY_KEYS = {
     "the fit quantities": tuple(q.key for q in FIT_QUANTITIES),
 }
 
-#: Module-level lists of model names found before the rule was a test (issue 16): the
-#: flat/wheeled split of the models, typed in ui/plotting.py and ui/app.py.  A registry
-#: constant for it is the cure, left to the restructuring of ui/; no new name may join.
-KNOWN_MODEL_SUBSETS = {"_FLAT_MODELS", "_WHEELED_MODELS", "_WHEELED"}
+#: Copies found when the rule became a test (issue 16), each left to the restructuring of
+#: its module; no new name may join.  The cure is a registry constant or lookup.
+KNOWN_COPIES = {
+    "_FLAT_MODELS": "ui/plotting.py: the flat models, a part of MODEL_NAMES",
+    "_WHEELED_MODELS": "ui/plotting.py: the wheeled models, a part of MODEL_NAMES",
+    "_WHEELED": "ui/app.py: the wheeled models again",
+    "_OBSERVED": "fitting/bevameter.py: the key that displays each observed unit, a "
+                 "reversed unit table; it goes with the display lookup to core/parameters.py",
+}
 
 
 def _literal_strings(node):
@@ -249,10 +254,17 @@ def _copies_of_registry_data(path: Path, rel: str):
             v for v in (p.si_unit, p.display_unit, p.symbol, p.label) if v)
     for name, line, strings, mapping in _module_constants(path):
         where = f"{rel}:{line} {name}"
-        if mapping is not None:  # a dict: its keys as a list, and a local table of units
-            keys = [k for k in mapping if isinstance(k, str)]
-            repeated = [k for k in keys if isinstance(mapping[k], str)
-                        and mapping[k] in attributes.get(k, ())]
+        if name in KNOWN_COPIES:
+            continue
+        if mapping is not None:  # a dict: a local table of units or labels, either way round
+            repeated = set()
+            for k, v in mapping.items():
+                texts = [v] if isinstance(v, str) else [x for x in v if isinstance(x, str)] \
+                    if isinstance(v, (tuple, list)) else []
+                if isinstance(k, str) and any(t in attributes.get(k, ()) for t in texts):
+                    repeated.add(k)  # key -> its unit (or a tuple holding it)
+                elif isinstance(k, str) and isinstance(v, str) and k in attributes.get(v, ()):
+                    repeated.add(v)  # its unit -> key
             if len(repeated) >= 2:
                 yield f"{where}: the registry's units or labels of {sorted(repeated)}"
             continue
@@ -260,8 +272,6 @@ def _copies_of_registry_data(path: Path, rel: str):
             continue
         for list_name, members in REGISTRY_CHOICES.items():
             if set(strings) <= set(members):
-                if list_name == "MODEL_NAMES" and name in KNOWN_MODEL_SUBSETS:
-                    break
                 yield f"{where} = {tuple(strings)}: a copy of {list_name} {tuple(members)}"
                 break
         else:
@@ -295,6 +305,8 @@ def test_the_copy_finder_finds_copies(tmp_path):
         'class Panel:\n'
         '    FLAT = ["uniform", "trapezoidal"]\n'
         'UNITS = {"c_a": "Pa", "K": "m", "n": 2}\n'
+        'SHOWN_IN = {"kPa": "c_a", "mm": "K"}\n'  # reversed: display unit -> key
+        'LABELS = {"delta": ("deg", 1.0), "phi": ("deg", 1.0)}\n'
         'KEYS = ("speed", "weight", "tracks", "drawbar_height", "cg_ahead")\n'
         'SHOWN = ("weight", "speed")\n'  # two keys chosen for a purpose: no copy
         'COLOURS = {"uniform": "#000", "rigid": "#111"}\n'  # per-model values: no copy
@@ -303,8 +315,8 @@ def test_the_copy_finder_finds_copies(tmp_path):
         '    local = ("uniform", "rigid")\n', encoding="utf-8")
     found = list(_copies_of_registry_data(path, "copies.py"))
     names = [line.split(" ")[1].rstrip(":") for line in found]
-    assert names == ["RULES", "MODES", "UNITS", "KEYS", "FLAT"], found
-    assert "a copy of EXIT_RULES" in found[0] and "copy of MODEL_NAMES" in found[4]
+    assert names == ["RULES", "MODES", "UNITS", "SHOWN_IN", "LABELS", "KEYS", "FLAT"], found
+    assert "a copy of EXIT_RULES" in found[0] and "copy of MODEL_NAMES" in found[-1]
 
 
 def test_unknown_exit_rule_message_lists_the_registry_rules():
@@ -317,6 +329,8 @@ def test_unknown_exit_rule_message_lists_the_registry_rules():
 
 
 def test_no_local_unit_tables_are_left():
+    # the three tables that were removed; test_no_module_copies_the_registry_data finds a
+    # new one under any name
     for rel, name in (("trackcalc/fitting/bevameter.py", "_DISPLAY"),
                       ("trackcalc/iotools/soiltoml.py", "_UNIT_OF"),
                       ("docs/gen_case_table.py", "EXTRA_UNITS")):
