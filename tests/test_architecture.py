@@ -32,7 +32,6 @@ LAYERS = {
     "reports": 6,
     "ui": 7,
     "cli": 8,
-    "_compat": 9,  # the old import paths, answered on demand
     "__init__": 9,  # the public API
 }
 
@@ -58,6 +57,12 @@ def layer_of(module: str) -> int:
     if len(parts) == 1:
         return LAYERS["__init__"]
     return LAYERS[parts[1]]
+
+
+def _layer_or_none(module: str) -> int | None:
+    """The layer of ``module``, or None if its folder is not in :data:`LAYERS`."""
+    parts = module.split(".")
+    return LAYERS.get("__init__" if len(parts) == 1 else parts[1])
 
 
 def imports_of(path: Path):
@@ -168,8 +173,10 @@ def cycles(edges: dict) -> list[list[str]]:
 
 
 def test_every_module_has_a_layer():
-    for mod in graph():
-        layer_of(mod)  # raises KeyError for a folder the architecture does not name
+    unplaced = [mod for mod in graph() if _layer_or_none(mod) is None]
+    assert not unplaced, (f"modules in a folder the layer table (LAYERS) does not name: "
+                          f"{', '.join(unplaced)}; add the folder to LAYERS and to "
+                          "docs/architecture.md")
 
 
 def test_no_upward_import_no_cycle_no_function_level_import():
@@ -241,6 +248,12 @@ def _edges(**kw):
     return {k.replace("__", "."): [(t, 1, lazy) for t, lazy in v] for k, v in kw.items()}
 
 
+def test_checker_finds_a_module_without_a_layer():
+    assert _layer_or_none("trackcalc.reportz.workbook") is None
+    assert _layer_or_none("trackcalc") == LAYERS["__init__"]
+    assert _layer_or_none("trackcalc.models.case") == LAYERS["models"]
+
+
 def test_checker_finds_an_upward_import():
     edges = _edges(trackcalc__equations__soil=[("trackcalc.models.case", False)],
                    trackcalc__models__case=[])
@@ -285,5 +298,5 @@ def test_every_layer_is_installed():
         "tool"]["setuptools"]["packages"])
     folders = {module_name(p) for p in PACKAGE.rglob("__init__.py")}
     assert folders <= listed, sorted(folders - listed)
-    assert set(LAYERS) - {"cli", "_compat", "__init__"} <= {f.split(".")[1] for f in folders
+    assert set(LAYERS) - {"cli", "__init__"} <= {f.split(".")[1] for f in folders
                                                               if "." in f}

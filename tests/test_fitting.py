@@ -4,7 +4,7 @@ Noise-free records must give their parameters back to 1e-8; noisy ones
 (seeded) must fall inside the reported 95 % intervals at the stated rate;
 the two-plate closed form must agree with the joint fit; and the warnings
 must fire where the data cannot support a result.  The slider explorer of
-trackcalc.soil_widgets, which draws these curves, is tested at the end.
+trackcalc.ui.soil_widgets, which draws these curves, is tested at the end.
 """
 
 import inspect
@@ -17,7 +17,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy import stats
 
-from trackcalc import fitting, soildata
+from trackcalc import fitting
 from trackcalc.core.errors import InputError
 from trackcalc.equations.soil import (
     bekker_pressure,
@@ -37,6 +37,9 @@ from trackcalc.fitting import (
     fit_shear_joint,
     fit_sinkage,
 )
+from trackcalc.iotools.datafiles import sample_records
+from trackcalc.iotools.records import read_shear_csv, read_sinkage_csv
+from trackcalc.iotools.terrain import terrain_values
 
 RTOL = 1e-8  # the issue's recovery tolerance for noise-free records
 SINKAGES = np.linspace(0.004, 0.08, 20)
@@ -63,7 +66,7 @@ def shear_records(c, angle, K, surface="rubber", pressures=PRESSURES, j=DISPLACE
 
 def bekker_sets():
     """Every Bekker set of trackcalc/data/terrain_values.csv."""
-    return [(t["id"], t["k_c"], t["k_phi"], t["n"]) for t in soildata.terrain_values()]
+    return [(t["id"], t["k_c"], t["k_phi"], t["n"]) for t in terrain_values()]
 
 
 # ---------------------------------------------------------------------------
@@ -407,6 +410,7 @@ def test_fit_result_access_predict_and_band():
     with pytest.raises(KeyError, match="'c_a' is not a parameter of this fit"):
         fit["c_a"]
     zz = np.linspace(0.01, 0.08, 5)
+    # predict calls bekker_pressure with the estimates on the same arrays: exact
     np.testing.assert_array_equal(
         fit.predict(zz, 0.1), bekker_pressure(zz, fit["k_c"], fit["k_phi"], fit["n"], 0.1))
     lo, hi = fit.band(zz, 0.1)
@@ -440,9 +444,11 @@ def test_shapes_and_scalars():
 @given(p=st.floats(0, 1e6), c=st.floats(0, 1e5), angle=st.floats(0, 89.9))
 def test_coulomb_line_is_the_soil_laws_in_their_range(p, c, angle):
     # the fits evaluate the line themselves only so that they can report a
-    # negative intercept; inside the physical range it is the soil.py law
-    assert coulomb_line(p, c, angle) == mohr_coulomb_shear_strength(p, c, angle)
-    assert coulomb_line(p, c, angle) == rubber_friction_limit(p, c, angle)
+    # negative intercept; inside the physical range it is the soil.py law: the same
+    # c + p tan(phi) written twice, so equal to round-off (0 stays an exact 0)
+    line = coulomb_line(p, c, angle)
+    assert line == pytest.approx(float(mohr_coulomb_shear_strength(p, c, angle)), rel=1e-12)
+    assert line == pytest.approx(float(rubber_friction_limit(p, c, angle)), rel=1e-12)
 
 
 @settings(max_examples=30, deadline=None)
@@ -456,8 +462,8 @@ def test_plate_fit_is_equivariant_in_the_pressure_unit(k, n, scale):
 
 
 # ---------------------------------------------------------------------------
-# documentation (the layering, no matplotlib or ipywidgets in fitting and
-# soildata, is checked by tests/test_cli_fit.py in the subprocess it runs)
+# documentation (the layering, no matplotlib or ipywidgets in fitting and the
+# record readers, is checked by tests/test_cli_fit.py in the subprocess it runs)
 
 
 PUBLIC = [fitting.fit_pressure_sinkage, fitting.fit_bekker, fitting.bekker_two_plate,
@@ -482,7 +488,7 @@ def test_every_parameter_has_a_unit_in_brackets(func):
 
 
 # ---------------------------------------------------------------------------
-# the slider explorer (trackcalc.soil_widgets, user layer)
+# the slider explorer (trackcalc.ui.soil_widgets, user layer)
 
 
 @pytest.fixture
@@ -525,7 +531,7 @@ def test_explorer_keeps_the_last_valid_curves_on_a_bad_setting(explorer_soil):
         before = {b: line.get_ydata().copy() for b, line in ex.sinkage_lines.items()}
         ex.sliders["k_c"].value = 0.0  # k_c/b + k_phi = 0: Bekker's law rejects it
         assert "Not updated" in ex.status.value and "must be &gt; 0" in ex.status.value
-        for b, line in ex.sinkage_lines.items():
+        for b, line in ex.sinkage_lines.items():  # not redrawn: the very same numbers
             np.testing.assert_array_equal(line.get_ydata(), before[b])
         assert ex.values["k_c"] == 5.27e3
     finally:
@@ -536,8 +542,8 @@ def test_explorer_with_records_and_steel():
     pytest.importorskip("ipywidgets")
     from trackcalc.ui.soil_widgets import SoilCurveExplorer
 
-    sink = soildata.read_sinkage_csv(soildata.sample_records("sinkage"))
-    steel = soildata.read_shear_csv(soildata.sample_records("shear-steel"))
+    sink = read_sinkage_csv(sample_records("sinkage"))
+    steel = read_shear_csv(sample_records("shear-steel"))
     fit_s, fit_t = sink.fit(), steel.fit(surface="steel")
     soil = {**fit_s.soil, **fit_t.soil, "K": fit_t.K["K"]}
     ex = SoilCurveExplorer(soil, sinkage=sink, shear=steel, surface="steel")

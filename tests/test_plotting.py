@@ -1,4 +1,4 @@
-"""Tests of trackcalc.plotting: the plotted data are the sweep's, in display units."""
+"""Tests of trackcalc.ui.plotting: the plotted data are the sweep's, in display units."""
 
 import io
 import subprocess
@@ -12,6 +12,12 @@ from hypothesis import given, reject, settings
 from hypothesis import strategies as st
 
 import trackcalc
+from trackcalc.equations.soil import (
+    bekker_pressure,
+    rubber_friction_limit,
+    shear_stress_development,
+)
+from trackcalc.ui import plotting as ui_plotting
 from trackcalc.ui.plotting import (
     MODEL_COLOURS,
     PERFORMANCE_QUANTITIES,
@@ -34,12 +40,7 @@ MODELS = ["uniform", "trapezoidal"]
 
 
 @pytest.fixture
-def case():
-    return trackcalc.default_case()
-
-
-@pytest.fixture
-def df(case):
+def df(case):  # case: the default case, from conftest.py
     return trackcalc.sweep(case, MODELS)
 
 
@@ -183,6 +184,8 @@ def test_plot_pressure_distribution(case):
     fig, ax, lines = plot_pressure_distribution(case, MODELS, 0.2)
     assert list(lines) == MODELS
     for model, line in lines.items():
+        # the plot draws contact_line_data(case, model, slip), the call pressure_line_data
+        # makes: the same numbers, exactly
         x, p = pressure_line_data(case, model, 0.2)
         np.testing.assert_array_equal(line.get_xdata(), x)
         np.testing.assert_array_equal(line.get_ydata(), p)
@@ -229,6 +232,8 @@ def test_line_nodes_are_the_profile(case, model):
     prof = trackcalc.models.contact_profile(case, model, 0.2)
     d = contact_line_data(case, model, 0.2)
     again = contact_line_data(case, model, 0.2, profile=prof)
+    # without a profile contact_line_data solves contact_profile(case, model, slip) itself,
+    # the very call above: exact
     for key in ("x", "pressure", "shear_stress"):
         np.testing.assert_array_equal(d[key], again[key])
     inner = np.isin(d["x"], prof["x_m"].to_numpy())
@@ -298,17 +303,17 @@ def test_flexible_lines_peak_under_the_wheels(case):
     exit_p = 1e3 * p[-2]
     s = case.soil
     assert exit_p == pytest.approx(
-        trackcalc.soil.bekker_pressure(row["exit_sinkage_m"], s.k_c, s.k_phi, s.n,
+        bekker_pressure(row["exit_sinkage_m"], s.k_c, s.k_phi, s.n,
                                        case.track.width), rel=1e-4)  # straight extension on the arc
 
 
 def test_flat_shear_line(case):
     x, tau = shear_line_data(case, "uniform", 0.2)
     x_p, _ = pressure_line_data(case, "uniform", 0.2)
-    np.testing.assert_array_equal(x, x_p)
+    np.testing.assert_array_equal(x, x_p)  # both from the same contact_line_data call: exact
     s, p = case.soil, case.track_load / (case.track.width * case.track.contact_length)
-    expected = trackcalc.soil.shear_stress_development(
-        trackcalc.soil.rubber_friction_limit(p, s.c_a, s.delta), 0.2 * x[1:-1], s.K) / 1e3
+    expected = shear_stress_development(
+        rubber_friction_limit(p, s.c_a, s.delta), 0.2 * x[1:-1], s.K) / 1e3
     np.testing.assert_allclose(tau[2:-2], expected[1:-1], rtol=1e-12)
     assert tau[0] == tau[1] == 0.0 and tau[-1] == 0.0
 
@@ -317,6 +322,7 @@ def test_plot_shear_and_wheeled_axes(case):
     fig, ax, lines = plot_shear_distribution(case, MODELS + WHEELED, 0.2)
     assert list(lines) == MODELS + WHEELED
     x, tau = shear_line_data(case, "flexible", 0.2)
+    # the line is drawn from the same contact_line_data call: exact
     np.testing.assert_array_equal(lines["flexible"].get_ydata(), tau)
     assert ax.get_xlim()[0] == pytest.approx(min(x))  # the flexible entry lies ahead of 0
     assert ax.get_title() == "Shear stress at 20.0 % slip"
@@ -334,7 +340,9 @@ def test_sinkage_mode_reaches_the_lines(case):
     ch = contact_line_data(case, "flexible", 0.2, sinkage="chapter")
     via_case = contact_line_data(case.replace(track__sinkage="chapter"), "flexible", 0.2)
     assert ch["pressure"].max() > 1.2 * eq["pressure"].max()  # 4.19 sinks the wheels deeper
-    np.testing.assert_array_equal(ch["pressure"], via_case["pressure"])
+    # the argument and the case's key choose the same solve: the same numbers to round-off
+    # (1e-12 relative; atol in kPa for the lifted span's zeros)
+    np.testing.assert_allclose(ch["pressure"], via_case["pressure"], rtol=1e-12, atol=1e-12)
 
 
 # ---------------------------------------------------------------------------
@@ -384,7 +392,7 @@ def test_flexible_shape_geometry(case, sinkage):
     assert np.hypot(*(centre - (xf, yf))) == pytest.approx(radius + r, rel=1e-9)
     assert np.hypot(*(centre - (xr, yr))) == pytest.approx(radius + r, rel=1e-9)
     assert centre[1] < 0.0  # the span arches upwards between the wheels
-    # the closed path goes over the tops of the wheels
+    # the closed path goes over the tops of the wheels (its last point is a copy of the first)
     assert tx[0] == tx[-1] and ty[0] == ty[-1]
     assert ty.max() == pytest.approx(max(yf, yr) + r, abs=1e-5)  # 241 points round a wheel
     # the profile nodes lie on the drawn path (sampling of the arcs: 3e-5 m)
@@ -459,6 +467,7 @@ def test_update_track_shape_moves_artists_in_place(case):
     assert dict(art) == before  # the same artist objects
     assert art["true", "front_wheel"].center == pytest.approx(data["wheels"]["front"])
     assert art["true", "rear_wheel"].center == pytest.approx(data["wheels"]["rear"])
+    # the artists take these arrays (heights x 1e3, the same one multiplication): exact
     np.testing.assert_array_equal(art["true", "track"].get_xdata(), data["track"][0])
     np.testing.assert_array_equal(art["exaggerated", "track"].get_ydata(), 1e3 * data["track"][1])
     np.testing.assert_array_equal(art["true", "soil"].get_ydata(), data["soil"][1])
@@ -486,7 +495,7 @@ def test_plot_track_shape_options(case):
                                              (4.99, 2.0), (7.0, 5.0), (12.0, 10.0),
                                              (260.0, 200.0), (np.inf, 1.0)])
 def test_nice_exaggeration(value, expected):
-    assert trackcalc.ui.plotting.shape._nice_at_most(value) == expected
+    assert ui_plotting.shape._nice_at_most(value) == expected
 
 
 @pytest.mark.parametrize("view, factor", [("true", 1.0), ("exaggerated", None)])
@@ -527,6 +536,7 @@ def test_plot_sinkage_fit_draws_records_fit_and_band(bevameter):
     for plate, a in art.items():
         sel = rec.plate == plate
         b = rec.width[sel][0]
+        # the records themselves, scaled by the same one multiplication: exact
         np.testing.assert_array_equal(a["points"].get_xdata(), 1e3 * rec.sinkage[sel])
         np.testing.assert_array_equal(a["points"].get_ydata(), rec.pressure[sel] / 1e3)
         z = a["fit"].get_xdata() / 1e3
@@ -620,7 +630,7 @@ def test_plot_coulomb_lines_are_the_chapters_equations(bevameter):
     ((0.0, 1.5), (-2e-19, 1.5), (-2e-19, 1.5), (0.0, 1.5)),  # round-off on the edge: keep
 ])
 def test_held_range(shown, wanted, data, expected):
-    assert trackcalc.plotting.held_range(shown, wanted, data) == expected
+    assert ui_plotting.held_range(shown, wanted, data) == expected
 
 
 def test_follow_lines_keeps_the_ticks_for_small_changes():
@@ -645,9 +655,9 @@ def test_set_pressure_limits_hold(case):
     for model, line in lines.items():
         d = contact_line_data(heavier, model, 0.2)
         line.set_data(d["x"], d["pressure"])
-    trackcalc.plotting.set_pressure_limits(ax, lines.values(), hold=True)
+    ui_plotting.set_pressure_limits(ax, lines.values(), hold=True)
     assert (ax.get_xlim(), ax.get_ylim()) == before
-    trackcalc.plotting.set_pressure_limits(ax, lines.values())  # without hold: exact fit
+    ui_plotting.set_pressure_limits(ax, lines.values())  # without hold: exact fit
     assert ax.get_ylim()[1] > before[1][1]
     plt.close(fig)
 

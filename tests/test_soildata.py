@@ -1,8 +1,14 @@
-"""Soil data (trackcalc.soildata): named soils, Table 4.1, bevameter CSV records, case files.
+"""Soil data (trackcalc.iotools: terrain, records, soiltoml): named soils, Table 4.1, bevameter
+CSV records, case files.
 
 Bad records must name the file, the line and the column; the published
 values must match their sources; a published parameter set and a fitted
 one must survive the trip through a case file with their units.
+
+Values read from a file without a unit conversion (parsed decimals, every digit of a
+fitted value written and read back, Table 4.1 at its own water contents) are compared
+exactly: parsing gives the same float on any machine.  Converted values (kN to N, cm to
+m) are compared to a stated tolerance.
 """
 
 import importlib.util
@@ -11,24 +17,22 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from trackcalc.soildata import (
-    RecordFileError,
-    case_text,
-    fit_soil_toml,
-    list_soils,
-    named_soil,
-    read_shear_csv,
-    read_sinkage_csv,
-    sample_records,
-    soil_toml,
-    table_4_1,
-    table_4_1_at,
-)
 
 import trackcalc
-from trackcalc import CaseFileError, InputError, load_case, soildata
+from trackcalc import CaseFileError, InputError, load_case
 from trackcalc.core.parameters import PARAMETERS
 from trackcalc.fitting import SOIL_N_RANGE
+from trackcalc.iotools.datafiles import DATA_FILES, sample_records
+from trackcalc.iotools.records import RecordFileError, read_shear_csv, read_sinkage_csv
+from trackcalc.iotools.soiltoml import case_text, fit_soil_toml, soil_toml
+from trackcalc.iotools.terrain import (
+    list_soils,
+    named_soil,
+    table_4_1,
+    table_4_1_at,
+    table_4_1_range,
+    terrain_values,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE_DATA = ROOT / "data"
@@ -68,7 +72,7 @@ def test_named_soils_carry_the_published_values_in_si(soil_id):
 
 
 def test_every_row_has_a_source_and_the_table_is_complete():
-    rows = soildata.terrain_values()
+    rows = terrain_values()
     assert len(rows) == len(list_soils()) == 23
     assert all(r["source"] for r in rows)
     assert {r["id"] for r in rows} >= set(PUBLISHED)
@@ -80,7 +84,7 @@ def test_every_row_has_a_source_and_the_table_is_complete():
 
 
 def test_soil_n_range_is_that_of_wongs_table():
-    ns = [r["n"] for r in soildata.terrain_values() if r["id"].startswith("wong-")]
+    ns = [r["n"] for r in terrain_values() if r["id"].startswith("wong-")]
     assert SOIL_N_RANGE == (min(ns), max(ns))
 
 
@@ -130,7 +134,7 @@ def test_table_4_1_is_not_extrapolated(w):
 
 def test_case_parameter_range_is_the_tables():
     p = next(p for p in PARAMETERS if p.key == "table_4_1_water_content")
-    assert (p.lo, p.hi) == soildata.table_4_1_range()
+    assert (p.lo, p.hi) == table_4_1_range()
 
 
 # ---------------------------------------------------------------------------
@@ -304,7 +308,7 @@ def test_data_files_are_documented_and_shipped():
     files = sorted(p.name for p in PACKAGE_DATA.iterdir() if p.suffix in (".csv", ".toml"))
     for name in files + ["make_sample_records.py"]:
         assert name in readme, name
-    for name in soildata.DATA_FILES.values():
+    for name in DATA_FILES.values():
         assert (PACKAGE_DATA / name).is_file()
     pyproject = tomllib.loads((ROOT / "pyproject.toml").read_text())
     setup = pyproject["tool"]["setuptools"]
@@ -400,7 +404,8 @@ def test_sinkage_defaults_and_units(tmp_path):
     path = write_sinkage(tmp_path, ["5,0.01,50000", "5,0.02,80000", "10,0.01,40000"],
                          header="width_cm,sinkage_m,pressure_Pa")
     rec = read_sinkage_csv(path)
-    assert rec.width.tolist() == [0.05, 0.05, 0.1]
+    # cm to m is a multiplication (pint): to round-off
+    assert rec.width.tolist() == pytest.approx([0.05, 0.05, 0.1], rel=1e-15)
     assert rec.plates == ["rectangle 50 mm", "rectangle 100 mm"]
     assert rec.pressure.tolist() == [50000.0, 80000.0, 40000.0]
 

@@ -6,7 +6,7 @@ eqs. 2.6, 2.11 for steel grousers) and keeps two plots up to date: pressure
 against sinkage for each plate size, and shear stress against displacement
 for each normal pressure, drawn over the bevameter records.  The notebook
 ``01_soil_characterisation.ipynb`` uses it to show how each parameter shapes
-the curves.  The curves come from :mod:`trackcalc.soil`; nothing here is an
+the curves.  The curves come from :mod:`trackcalc.equations.soil`; nothing here is an
 equation of its own.
 
 Setting ``explorer.sliders["n"].value`` in plain Python runs the same
@@ -138,8 +138,8 @@ class SoilCurveExplorer(Explorer):
 
     Notes
     -----
-    A slider change recomputes the curves with :func:`trackcalc.soil.bekker_pressure`
-    (eq. 2.1) and :func:`trackcalc.soil.shear_stress_development` of the
+    A slider change recomputes the curves with :func:`trackcalc.equations.soil.bekker_pressure`
+    (eq. 2.1) and :func:`trackcalc.equations.soil.shear_stress_development` of the
     Coulomb limit (:meth:`shear_law`: eqs. 2.11 or 4.1 with 2.6 or 4.2, the
     :class:`~trackcalc.models.case.ShearLaw` a case uses) and moves the lines with
     ``set_ydata``.  A slider the user has not moved keeps its exact starting

@@ -519,7 +519,7 @@ class ModelExplorer(Explorer):
         Returns
         -------
         pathlib.Path or None
-            the workbook written (:func:`trackcalc.excel.write_workbook`,
+            the workbook written (:func:`trackcalc.iotools.workbook.write_workbook`,
             the node-by-node sheets at the panels' slip), or None if it
             could not be: :attr:`export_status` says why
         """
