@@ -117,15 +117,15 @@ def load_formulas(path):
 
 
 def compare(book, values, sheets=None):
-    """Compare every formula cell of ``book`` (a :class:`trackcalc.iotools.workbook.Book`)
+    """Compare every formula cell of ``book`` (a :class:`trackcalc.reports.workbook.Book`)
     with ``values``.
 
     Returns a list of failure messages (empty: all agree).  Each cell must
-    lie within the tolerance of its :class:`~trackcalc.iotools.workbook.Check` from
+    lie within the tolerance of its :class:`~trackcalc.reports.workbook.Check` from
     trackcalc's value and, where the check has one, within 1e-9 relative of
     the value its own formula gives in double precision.
     """
-    from trackcalc.iotools.workbook import EXACT_RTOL
+    from trackcalc.reports.workbook import EXACT_RTOL
 
     bad = []
     for (sheet, coord), chk in book.checks.items():

@@ -194,10 +194,7 @@ REGISTRY_KEYS = {
 #: Copies found when the rule became a test (issue 16), each left to the restructuring of
 #: its module; no new name may join.  The cure is a registry constant or lookup.
 KNOWN_COPIES = {
-    "_FLAT_MODELS": "ui/plotting.py: the flat models, a part of MODEL_NAMES",
-    "_WHEELED_MODELS": "ui/plotting.py: the wheeled models, a part of MODEL_NAMES",
-    "_WHEELED": "ui/app.py: the wheeled models again",
-    "_OBSERVED": "fitting/bevameter.py: the key that displays each observed unit, a "
+    "_OBSERVED": "fitting/statistics.py: the key that displays each observed unit, a "
                  "reversed unit table; it goes with the display lookup to core/parameters.py",
 }
 

@@ -19,12 +19,19 @@ from typing import Any
 from .errors import InputError
 from .units import SI_UNITS, parse_number, to_si
 
-__all__ = ["Parameter", "PARAMETERS", "FIT_QUANTITIES", "MODEL_NAMES", "SINKAGE_MODES",
+__all__ = ["Parameter", "PARAMETERS", "FIT_QUANTITIES", "MODEL_NAMES", "FLAT_MODELS",
+           "WHEELED_MODELS", "SINKAGE_MODES",
            "EXIT_RULES", "SHEAR_LAWS", "INTERNAL_RESISTANCE_RULES", "spec", "parameter", "by_key",
            "display_unit"]
 
+#: The flat track models: a pressure distribution over a flat contact of length L.
+FLAT_MODELS = ("uniform", "trapezoidal")
+
+#: The track models on wheels: a contact shaped by the wheels' sinkages and the tilt.
+WHEELED_MODELS = ("rigid", "flexible")
+
 #: Models that :func:`trackcalc.sweep` knows.
-MODEL_NAMES = ("uniform", "trapezoidal", "rigid", "flexible")
+MODEL_NAMES = FLAT_MODELS + WHEELED_MODELS
 
 #: How the rigid and flexible models find their wheel sinkages.
 SINKAGE_MODES = ("equilibrium", "chapter")

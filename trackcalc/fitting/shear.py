@@ -99,8 +99,8 @@ def coulomb_line(normal_pressure, intercept, angle):
 
     Notes
     -----
-    The same line as :func:`trackcalc.soil.mohr_coulomb_shear_strength`
-    (eq. 2.11) and :func:`trackcalc.soil.rubber_friction_limit` (eq. 4.1),
+    The same line as :func:`trackcalc.equations.soil.mohr_coulomb_shear_strength`
+    (eq. 2.11) and :func:`trackcalc.equations.soil.rubber_friction_limit` (eq. 4.1),
     which reject a negative intercept or angle as physically meaningless.  A
     fitted line must be able to take such values (they are reported with a
     warning, never clipped), so the fits evaluate it here; within the
@@ -191,7 +191,7 @@ def fit_shear_curve(displacement, shear_stress, confidence=0.95, label=""):
     Notes
     -----
     Janosi and Hanamoto's curve (eq. 2.6), in the chapter's rubber–soil
-    reading (eq. 4.2), :func:`trackcalc.soil.shear_stress_development`:
+    reading (eq. 4.2), :func:`trackcalc.equations.soil.shear_stress_development`:
 
     .. math:: \tau = \tau_{max}\left(1 - e^{-j/K}\right)
 

@@ -362,7 +362,7 @@ def fit_bekker(sinkage, pressure, width, confidence=0.95, label=""):
     Notes
     -----
     Nonlinear least squares on the pressure of all plates at once, with
-    Bekker's law (eq. 2.1, :func:`trackcalc.soil.bekker_pressure`):
+    Bekker's law (eq. 2.1, :func:`trackcalc.equations.soil.bekker_pressure`):
 
     .. math:: \min_{k_c, k_\phi, n} \sum_{i}
               \left(p_i - \left(\frac{k_c}{b_i} + k_\phi\right) z_i^n\right)^2

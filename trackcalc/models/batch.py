@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..core.errors import InputError, SolverError
-from ..core.parameters import spec
+from ..core.parameters import FLAT_MODELS, spec
 from ..equations.quadrature import graded_nodes, grading_levels
 from .case import Case, passes_cross_checks
 from .flat import flat_points
@@ -329,7 +329,7 @@ def _grading_levels(ratio):
 
 def _solve_chunk(case: Case, model: str, names, values, slip, sinkage):
     """One chunk of sets: vectorised over sets for the flat models, else the serial loop."""
-    if model in ("uniform", "trapezoidal"):
+    if model in FLAT_MODELS:
         return _solve_flat(case, model, names, values, slip, sinkage)
     return _solve_sets(case, model, names, values, slip, sinkage)
 
@@ -397,7 +397,7 @@ def batch_sweep(case: Case, model: str, names, values, slip, *, sinkage=None, ex
         if chunk_size is None:
             workers = getattr(executor, "_max_workers", None) or 2
             chunk_size = max(1, -(-n // (4 * workers)))
-        if model in ("uniform", "trapezoidal"):  # whole blocks: the serial run's groups
+        if model in FLAT_MODELS:  # whole blocks: the serial run's groups
             chunk_size = -(-int(chunk_size) // FLAT_CHUNK) * FLAT_CHUNK
         starts = list(range(0, n, int(chunk_size)))
         parts = list(executor.map(_solve_chunk, *zip(*[

@@ -17,6 +17,7 @@ import numpy as np
 import pandas as pd
 
 from ..core.errors import InputError, check_range
+from ..core.parameters import FLAT_MODELS, WHEELED_MODELS
 from ..equations.contact import (
     shear_displacement,
 )
@@ -104,7 +105,7 @@ def sweep(case: Case, model="uniform", slip=None, sinkage=None) -> pd.DataFrame:
 
 def solve_model(case: Case, model: str, slip, sinkage=None) -> dict:
     """One model's per-track results at the slips: the dict of :data:`MODELS`' functions."""
-    if model in ("uniform", "trapezoidal"):
+    if model in FLAT_MODELS:
         return MODELS[model](case, slip)
     return MODELS[model](case, slip, sinkage=sinkage)
 
@@ -184,7 +185,7 @@ def _solve_profile(case: Case, model: str, slip, sinkage=None):
         raise InputError(f"slip has {i.size} values: a contact profile is at one slip")
     i = float(i.reshape(()))
     s, tr = case.soil, case.track
-    if model in ("uniform", "trapezoidal"):
+    if model in FLAT_MODELS:
         state = MODELS[model](case, np.array([i]))
         t, w = flat_nodes(case)
         lc, arc, wl, p = linear_nodes(case, state["centre_of_pressure"], t, w)
@@ -217,7 +218,6 @@ def _solve_profile(case: Case, model: str, slip, sinkage=None):
 #: ``stop_node``, then ``start_<q>`` and ``end_<q>`` for each of these.
 END_COLUMNS = ("l_m", "x_m", "z_m", "shear_displacement_m", "pressure_Pa", "shear_stress_Pa")
 
-_FLAT = ("uniform", "trapezoidal")
 
 
 def contact_stretches(profile) -> list[tuple[int, int]]:
@@ -324,7 +324,7 @@ def contact_ends(case: Case, model: str, profile) -> pd.DataFrame:
     jn = profile["shear_displacement_m"].to_numpy(dtype=float)
     wn = profile["weight_m"].to_numpy(dtype=float)
     pn = profile["pressure_Pa"].to_numpy(dtype=float)
-    flat = model in _FLAT
+    flat = model in FLAT_MODELS
     if flat:
         stretches = [(0, ln.size)]
     else:
@@ -462,7 +462,7 @@ def track_outline(case: Case, model: str, state) -> dict:
     >>> sorted(track_outline(case, "flexible", sol.state)["points"])
     ['A', 'C', 'F', 'H']
     """
-    if model not in ("rigid", "flexible"):
+    if model not in WHEELED_MODELS:
         raise InputError(f"model = {model!r}: the track's outline is that of the rigid and "
                          "flexible models only")
     tr = case.track

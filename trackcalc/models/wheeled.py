@@ -90,6 +90,7 @@ from scipy.interpolate import PchipInterpolator
 from scipy.optimize import brentq
 
 from ..core.errors import InputError, SolverError, check_range
+from ..core.parameters import WHEELED_MODELS
 from ..equations.contact import integrate_contact_stresses
 from ..equations.geometry import tilt_angle_rad
 from ..equations.pressure import uniform_pressure
@@ -343,7 +344,7 @@ class WheeledProblem:
     def __init__(self, case: Case, slip, model: str, sinkage: str | None = None):
         tr, v, s = case.track, case.vehicle, case.soil
         mode = sinkage or tr.sinkage
-        if model not in ("rigid", "flexible"):
+        if model not in WHEELED_MODELS:
             raise InputError(f"model = {model!r} is not one of rigid, flexible")
         if mode not in ("equilibrium", "chapter"):
             raise InputError(f"sinkage = {mode!r} is not one of equilibrium, chapter")

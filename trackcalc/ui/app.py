@@ -46,7 +46,7 @@ from pathlib import Path
 import ipywidgets as widgets
 
 from ..core.errors import CaseFileError, TrackcalcError
-from ..core.parameters import MODEL_NAMES
+from ..core.parameters import MODEL_NAMES, WHEELED_MODELS
 from ..iotools.casefile import default_case
 from ..iotools.load import load_case
 from ..iotools.workbook_reader import read_workbook
@@ -97,7 +97,6 @@ NODE_COLUMNS = (
     ("shear_stress_Pa", "shear stress τ [kPa]", 1e3, ".3f"),
 )
 
-_WHEELED = ("rigid", "flexible")
 
 _NODE_STYLE = (
     "<style>.trackcalc-nodes {border-collapse:collapse; font-variant-numeric:tabular-nums}"
@@ -132,7 +131,7 @@ def explorer_options(models) -> dict:
     >>> explorer_options(["uniform", "flexible"])["extra"]
     ('exit_ratio', 'tilt', 'sinkage')
     """
-    if not any(m in _WHEELED for m in models):
+    if not any(m in WHEELED_MODELS for m in models):
         return {"extra": (), "panels": ("pressure",)}
     extra = (("exit_ratio",) if "flexible" in models else ()) + ("tilt", "sinkage")
     return {"extra": extra, "panels": ("shape", "pressure")}

@@ -7,6 +7,7 @@ the workbook's charts; :mod:`trackcalc.core.styles` holds the tables for both.
 
 from __future__ import annotations
 
+from ...core.parameters import FLAT_MODELS, WHEELED_MODELS
 from ...core.styles import MODEL_COLOURS, MODEL_DASHES
 
 __all__ = ["MODEL_COLOURS", "model_colour", "model_colours", "model_linestyle", "legend_title",
@@ -14,10 +15,6 @@ __all__ = ["MODEL_COLOURS", "model_colour", "model_colours", "model_linestyle", 
 
 #: The label of a slip axis in percent.
 SLIP_LABEL = "Slip $i$ [%]"
-
-#: The models of a flat contact, and those on a plate or on wheels (drawn with their shape).
-FLAT_MODELS = ("uniform", "trapezoidal")
-WHEELED_MODELS = ("rigid", "flexible")
 
 #: matplotlib line style of each DrawingML dash of :data:`trackcalc.core.styles.MODEL_DASHES`.
 _MPL_DASHES = {"solid": "-", "dash": "--", "lgDashDot": "-.", "sysDot": ":"}
