@@ -66,11 +66,19 @@ def room(name: str):
 
     ``trackcalc.reports.<name>`` where the tree has a reports layer, else
     ``trackcalc.iotools.<name>`` (e55e2fa and the trees before it).  An import
-    error inside the module itself is raised, not taken for a missing layer.
+    error inside the module itself is raised, not taken for a missing layer.  The
+    layer is looked for in the folder of the ``trackcalc`` imported: an editable
+    install's finder would otherwise answer ``trackcalc.reports`` from the
+    checkout it was installed from, whichever tree is first on ``sys.path``.
     """
     import importlib
+    from pathlib import Path
+
+    import trackcalc
 
     for layer in ("reports", "iotools"):
+        if not (Path(trackcalc.__file__).parent / layer).is_dir():
+            continue
         try:
             return importlib.import_module(f"trackcalc.{layer}.{name}")
         except ModuleNotFoundError as exc:
