@@ -169,6 +169,55 @@ def cycles(edges: dict) -> list[list[str]]:
     return out
 
 
+def private_uses(source: str, this: str, is_package: bool = False) -> list[str]:
+    """``"line: module._name"`` for each private name of another trackcalc module that ``source``
+    uses: imported by name (``from .widgets import _button``) or reached as an attribute of a
+    module imported under a name (``from . import widgets`` then ``widgets._button``).
+
+    A private name (one leading underscore, not a dunder) is its module's own business: a helper
+    two modules share gets a public name in the module that owns it (docs/architecture.md).
+    """
+    tree = ast.parse(source)
+    package = this if is_package else this.rpartition(".")[0]
+    modules = {}  # local name -> the trackcalc module it is bound to
+    out = []
+
+    def private(name):
+        return name.startswith("_") and not (name.startswith("__") and name.endswith("__"))
+
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")
+                base = base[:len(base) - (node.level - 1)]
+                target = ".".join(base + ([node.module] if node.module else []))
+            else:
+                target = node.module or ""
+            if not target.startswith("trackcalc") or target == this:
+                continue
+            for alias in node.names:
+                if private(alias.name):
+                    out.append(f"{node.lineno}: {target}.{alias.name}")
+                elif _is_module(f"{target}.{alias.name}"):
+                    modules[alias.asname or alias.name] = f"{target}.{alias.name}"
+        elif isinstance(node, ast.Import):
+            for alias in node.names:
+                if alias.name.startswith("trackcalc"):
+                    local = alias.asname or alias.name.split(".")[0]
+                    modules[local] = alias.name if alias.asname else "trackcalc"
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Attribute) and private(node.attr):
+            chain, value = [node.attr], node.value
+            while isinstance(value, ast.Attribute):
+                chain.append(value.attr)
+                value = value.value
+            if isinstance(value, ast.Name) and value.id in modules:
+                owner = ".".join([modules[value.id], *reversed(chain[1:])])
+                if owner != this and _is_module(owner):
+                    out.append(f"{node.lineno}: {owner}.{node.attr}")
+    return out
+
+
 # --------------------------------------------------------------------------- the package
 
 
@@ -220,6 +269,14 @@ def test_function_level_imports_are_the_dispatchers_only():
         found = function_level_imports(path)
         assert {fn for fn, _, _ in found} == {dispatcher}, found
         assert any(t == "trackcalc.cli.run" for _, _, t in found)
+
+
+def test_no_module_uses_another_modules_private_names():
+    bad = [f"{module_name(path)}:{use}" for path in sorted(PACKAGE.rglob("*.py"))
+           for use in private_uses(path.read_text(encoding="utf-8"), module_name(path),
+                                   path.name == "__init__.py")]
+    assert bad == [], "private names used across modules (give them a public name):\n" + \
+        "\n".join(bad)
 
 
 def test_equations_import_numpy_scipy_and_core_only():
@@ -276,6 +333,19 @@ def test_checker_finds_a_function_level_import_but_allows_it_in_the_cli():
     assert any("inside a function" in v for v in violations(
         _edges(trackcalc__cli__run=[("trackcalc.models.sweep", True)],
                trackcalc__models__sweep=[])))
+
+
+@pytest.mark.parametrize("source, found", [
+    ("from .widgets import _button\n", ["1: trackcalc.ui.widgets._button"]),
+    ("from trackcalc.ui.plotting.shape import _nice_at_most\n",
+     ["1: trackcalc.ui.plotting.shape._nice_at_most"]),
+    ("from . import widgets\nwidgets._button()\n", ["2: trackcalc.ui.widgets._button"]),
+    ("import trackcalc.ui.widgets as w\nw._button\n", ["2: trackcalc.ui.widgets._button"]),
+    ("from .widgets import ModelExplorer, __all__\nModelExplorer._kind\n", []),
+    ("from . import widgets\nwidgets.button()\n", []),
+])
+def test_checker_finds_a_private_name_of_another_module(source, found):
+    assert private_uses(source, "trackcalc.ui.app") == found
 
 
 @pytest.mark.parametrize("source, expected", [
