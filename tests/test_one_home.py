@@ -19,6 +19,7 @@ import ast
 import importlib
 import inspect
 import pkgutil
+import re
 from pathlib import Path
 
 import pytest
@@ -144,3 +145,78 @@ def test_checker_ignores_a_local_name_that_shadows_nothing_imported():
 def test_checker_counts_a_module_attribute():
     src = "from ..equations import soil\nz = soil.bekker_sinkage(1.0, 2, 3, 4, 5)\n"
     assert ("trackcalc.equations.soil", "bekker_sinkage") in calls_in(src, "trackcalc.models.x")
+
+
+# ------------------------------------------------------------ formulas typed again
+
+#: The characteristic expressions of the chapter's formulas, as ``ast.unparse`` writes them
+#: (``np.`` and ``math.`` dropped, names free).  Each may appear in ``trackcalc/equations/``,
+#: the one home of formulas; anywhere else it is a formula typed again, which should call the
+#: equation function (or its derivative companion) instead.
+NAME = r"[A-Za-z_][\w.\[\]]*"
+RETYPED = {
+    "Bekker pressure (eq. 2.1): (k_c/b + k_phi) z^n":
+        rf"\(\s*{NAME} / {NAME} \+ {NAME}\s*\) \* {NAME} \*\* {NAME}",
+    "the Bekker derivative z^n / b":
+        rf"^{NAME} \*\* {NAME} / {NAME}$",
+    "shear development (eqs. 2.6, 4.2): 1 - exp(-j/K)":
+        rf"(?:expm1\(-\(?{NAME} / {NAME}\)?\)|1(?:\.0)? - exp\(-\(?{NAME} / {NAME}\)?\))",
+    "a Coulomb line (eqs. 2.11, 4.1): c + p tan(phi)":
+        rf"\+ .*\* tan\(radians\({NAME}\)\)",
+    "the entry angle (eq. 4.13): arccos(1 - z/r)":
+        rf"arccos\(1(?:\.0)? - {NAME} / {NAME}\)",
+    "the shear displacement (eq. 4.25): l - (1 - i) x":
+        rf"{NAME} - \(1(?:\.0)? - {NAME}\) \* {NAME}",
+    "the belt friction limit (eq. 4.32): T0 (exp(mu theta) - 1)":
+        rf"\(?exp\({NAME} \* {NAME}\) - 1(?:\.0)?\)?",
+}
+
+
+def retyped_in(source: str) -> list[tuple[int, str, str]]:
+    """``(line, formula, expression)`` of each expression in ``source`` that types a formula.
+
+    Every expression node is unparsed and matched, so a formula is found however it
+    is spaced or parenthesised; docstrings and comments are not code and do not count.
+    """
+    out = []
+    for node in ast.walk(ast.parse(source)):
+        if not isinstance(node, (ast.BinOp, ast.Call, ast.UnaryOp)):
+            continue
+        text = ast.unparse(node).replace("np.", "").replace("math.", "")
+        for formula, pattern in RETYPED.items():
+            if re.search(pattern, text):
+                out.append((node.lineno, formula, text))
+    return out
+
+
+def test_no_formula_is_typed_again_outside_the_equations():
+    found = []
+    for path in sorted(PACKAGE.rglob("*.py")):
+        if PACKAGE / "equations" in path.parents:
+            continue
+        seen = set()
+        for line, formula, text in retyped_in(path.read_text(encoding="utf-8")):
+            if (line, formula) not in seen:  # an inner node of the same match
+                seen.add((line, formula))
+                found.append(f"{path.relative_to(ROOT)}:{line}: {formula}: {text}")
+    assert found == [], "formulas typed again (call the equation function):\n" + "\n".join(found)
+
+
+@pytest.mark.parametrize("source, formula", [
+    ("p = (k_c / width + k_phi) * z ** n\n", "Bekker pressure"),
+    ("g = z**n / b\n", "the Bekker derivative"),
+    ("t = -np.expm1(-j / K)\n", "shear development"),
+    ("t = 1 - np.exp(-(j / K))\n", "shear development"),
+    ("tau = c_a + p * np.tan(np.radians(delta))\n", "a Coulomb line"),
+    ("a = np.degrees(np.arccos(1.0 - z / r))\n", "the entry angle"),
+    ("j = arc - (1 - slip) * x\n", "the shear displacement"),
+    ("f = t0 * (math.exp(mu * theta) - 1)\n", "the belt friction limit"),
+])
+def test_the_scan_finds_each_formula(source, formula):
+    assert any(f.startswith(formula) for _, f, _ in retyped_in(source)), retyped_in(source)
+
+
+def test_the_scan_ignores_a_docstring_and_other_arithmetic():
+    src = ('"""tau = (c_a + p tan(delta)) (1 - exp(-j/K))"""\n'
+           "x = a + b * c\ny = np.exp(a) * 2\nz = k * zn @ p\n")
+    assert retyped_in(src) == []

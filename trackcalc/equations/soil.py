@@ -62,6 +62,7 @@ __all__ = [
     "bekker_pressure_gradient",
     "bekker_sinkage",
     "bekker_sinkage_derivative",
+    "coulomb_line_stress",
     "mohr_coulomb_shear_strength",
     "rubber_friction_limit",
     "coulomb_line_gradient",
@@ -299,11 +300,47 @@ def bekker_pressure_gradient(sinkage, k_c, k_phi, n, width, *, check=True):
         zn / np.asarray(width, dtype=float), zn, k * zn * ln_z))
 
 
+def coulomb_line_stress(normal_pressure, intercept, angle):
+    r"""The stress on a Coulomb line, :math:`\tau = c + p \tan\phi` (eqs. 2.11, 4.1).
+
+    The line itself, unchecked: :func:`mohr_coulomb_shear_strength` and
+    :func:`rubber_friction_limit` check that their intercept and angle are
+    physically meaningful and call it; a fit, whose trial lines may have any
+    intercept and an angle of either sign, calls it directly
+    (:func:`trackcalc.fitting.coulomb_line`).
+
+    Parameters
+    ----------
+    normal_pressure : array_like
+        normal pressure p [Pa]
+    intercept : array_like
+        c (soil on soil) or :math:`c_a` (rubber on soil) [Pa]
+    angle : array_like
+        :math:`\phi` or :math:`\delta` [deg]
+
+    Returns
+    -------
+    ndarray
+        the peak shear stress on the line [Pa]
+
+    Notes
+    -----
+    .. math:: \tau = c + p \tan\phi
+
+    Examples
+    --------
+    >>> round(float(coulomb_line_stress(20e3, 2.69e3, 29.9)), 1)
+    14190.5
+    """
+    return np.asarray(intercept, dtype=float) + np.asarray(normal_pressure, dtype=float) * np.tan(
+        np.radians(angle))
+
+
 def _coulomb_line(intercept, angle_deg, normal_pressure, name_intercept, name_angle):
     check_range(name_intercept, intercept, 0, unit="Pa")
     check_range(name_angle, angle_deg, 0, 90, hi_open=True, unit="deg")
     p = check_range("normal_pressure", normal_pressure, 0, unit="Pa")
-    return np.asarray(intercept, dtype=float) + p * np.tan(np.radians(angle_deg))
+    return coulomb_line_stress(p, intercept, angle_deg)
 
 
 def mohr_coulomb_shear_strength(normal_pressure, c, phi):

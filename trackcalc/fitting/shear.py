@@ -46,6 +46,7 @@ import numpy as np
 from ..core.errors import InputError, check_finite, check_range
 from ..equations.soil import (
     coulomb_line_gradient,
+    coulomb_line_stress,
     shear_stress_development,
     shear_stress_development_gradient,
 )
@@ -112,8 +113,8 @@ def coulomb_line(normal_pressure, intercept, angle):
     14190.5
     """
     a = check_range("angle", angle, -90, 90, lo_open=True, hi_open=True, unit="deg")
-    return check_finite("intercept", intercept) + (
-        check_finite("normal_pressure", normal_pressure) * np.tan(np.radians(a)))
+    return coulomb_line_stress(check_finite("normal_pressure", normal_pressure),
+                               check_finite("intercept", intercept), a)
 
 
 def _curve(params, displacement):
