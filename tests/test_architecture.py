@@ -279,6 +279,17 @@ def test_no_module_uses_another_modules_private_names():
         "\n".join(bad)
 
 
+#: The most lines a module may have: past it a module is usually several concerns, and
+#: becomes a package of rooms (docs/architecture.md).
+MAX_MODULE_LINES = 1000
+
+
+def test_no_module_is_over_a_thousand_lines():
+    long = {str(p.relative_to(ROOT)): n for p in sorted(PACKAGE.rglob("*.py"))
+            if (n := len(p.read_text(encoding="utf-8").splitlines())) > MAX_MODULE_LINES}
+    assert long == {}, f"modules over {MAX_MODULE_LINES} lines (make each a package of rooms)"
+
+
 def test_equations_import_numpy_scipy_and_core_only():
     for path in sorted((PACKAGE / "equations").glob("*.py")):
         for target, line, _ in imports_of(path):

@@ -1,4 +1,4 @@
-"""Layer 6, the user interface: matplotlib plots and ipywidgets explorers.
+"""Layer 7, the user interface: matplotlib plots and ipywidgets explorers.
 
 :mod:`.plotting` (a package: figures of the chapter's quantities, one module
 per kind of plot: ``style``, ``performance``, ``contact``, ``shape``, ``soil``,
