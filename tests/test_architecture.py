@@ -37,7 +37,7 @@ LAYERS = {
 
 #: Where a function-level import of a trackcalc module is allowed (start-up time): the
 #: command line's dispatcher, which imports the chosen sub-command's module only.
-LAZY_ALLOWED = {"trackcalc.cli": "run_command"}
+LAZY_ALLOWED = {"trackcalc.cli": "_command"}
 
 #: What an equation module may import besides trackcalc.core and its own layer.
 EQUATION_IMPORTS = {"numpy", "scipy", "__future__", "dataclasses", "typing", "math", "warnings",

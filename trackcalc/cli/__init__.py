@@ -52,12 +52,14 @@ function-level import between trackcalc's modules
 from __future__ import annotations
 
 import argparse
+import contextlib
 import signal
 import sys
 
 from ..core.errors import TrackcalcError
 from ..core.parameters import MODEL_NAMES, SINKAGE_MODES
 from ..core.version import __version__
+from ..iotools.atomic import OutputTransaction
 from .console import flush, say
 
 __all__ = ["main", "build_parser", "run_command"]
@@ -221,9 +223,14 @@ def run_command(args) -> int:
     them).  What the command has not committed when it ends is removed, on
     any failure.
     """
-    from ..iotools.atomic import OutputTransaction
+    with held_signals():  # an interrupt during the imports comes after them, as in the work
+        command = _command(args.command)
+    with OutputTransaction() as outputs:
+        return command(args, outputs)
 
-    name = args.command
+
+def _command(name: str):
+    """The function of the sub-command ``name``, its module imported now."""
     if name == "run":
         from .run import cmd_run as command
     elif name == "init":
@@ -242,8 +249,30 @@ def run_command(args) -> int:
         from .app import cmd_app as command
     else:  # pragma: no cover - the parser knows no other
         raise ValueError(f"unknown sub-command {name!r}")
-    with OutputTransaction() as outputs:
-        return command(args, outputs)
+    return command
+
+
+@contextlib.contextmanager
+def held_signals():
+    """Hold Ctrl-C (SIGINT) and SIGTERM while the block runs; they arrive when it ends.
+
+    For the sub-command's imports (numpy, scipy, pandas: about a second).  An
+    interrupt raised inside an import can leave CPython marked as killed by an
+    unhandled Ctrl-C, so that the process exits by SIGINT (status -2) even
+    after ``main`` caught it and returned 130; held until the imports are
+    done, the interrupt lands in trackcalc's own code and ends the run as any
+    interrupt does.  Where signals cannot be held (no ``pthread_sigmask``, or
+    not the main thread), the block just runs.
+    """
+    try:
+        held = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
+    except (AttributeError, ValueError, OSError):
+        held = None
+    try:
+        yield
+    finally:
+        if held is not None:
+            signal.pthread_sigmask(signal.SIG_SETMASK, held)
 
 
 def _terminate(signum, frame):  # SIGTERM ends the run as Ctrl-C does: temporaries removed
@@ -263,9 +292,9 @@ def main(argv=None) -> int:
     except ValueError:  # not the main thread (a test harness): keep the default
         pass
     try:
-        args = build_parser().parse_args(argv)
-        args.argv = list(sys.argv[1:] if argv is None else argv)
         try:
+            args = build_parser().parse_args(argv)
+            args.argv = list(sys.argv[1:] if argv is None else argv)
             return run_command(args)
         except KeyboardInterrupt:
             say("trackcalc: interrupted", file=sys.stderr)
