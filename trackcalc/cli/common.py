@@ -1,6 +1,7 @@
 """What several sub-commands share: option checks, the case argument, the output targets.
 
-:func:`check_model` and :func:`parse_models` (``--model``),
+:func:`check_model` and :func:`parse_models` (``--model``), :func:`parse_slip`
+and :func:`parse_slip_range` (``--slip``),
 :func:`load_case_arg` (a case file or workbook, its plausibility warnings
 printed), :func:`with_file` (a model's error with the case file in front),
 :func:`toml_target` (``--toml``), :func:`add_report_targets` (``-o`` of
@@ -11,18 +12,21 @@ Imported by the sub-command modules only, never by the parser.
 from __future__ import annotations
 
 import importlib.util
+import re
 import sys
 import warnings
 from pathlib import Path
 
 from ..core.errors import CaseFileError, PlausibilityWarning, TrackcalcError
 from ..core.parameters import MODEL_NAMES
+from ..core.units import decimal_point, parse_number, to_si
 from ..fitting import FitWarning
 from ..iotools.atomic import OutputTransaction
 from ..iotools.load import load_case
 from .console import print_warnings, say
 
-__all__ = ["REPORT_SUFFIXES", "PLOT_SUFFIXES", "check_model", "parse_models", "load_case_arg",
+__all__ = ["REPORT_SUFFIXES", "PLOT_SUFFIXES", "check_model", "parse_models", "parse_slip",
+           "parse_slip_range", "load_case_arg",
            "with_file", "toml_target", "add_report_targets", "print_fit_warnings"]
 
 #: The ``-o`` files of compare and fit-traction.
@@ -30,6 +34,51 @@ REPORT_SUFFIXES = (".xlsx", ".csv", ".png", ".pdf", ".svg")
 
 #: The ``-o`` files that are pictures (they need matplotlib).
 PLOT_SUFFIXES = (".png", ".pdf", ".svg")
+
+
+def parse_slip(text: str, option: str = "--slip") -> float:
+    """One slip of an option: a fraction (``0.2``, ``0,2``) or a percentage (``20%``, ``20 %``).
+
+    A decimal comma is a decimal point (:func:`~trackcalc.core.units.decimal_point`);
+    the range [0, 1] is checked by the caller, which knows what the value is for.
+    """
+    s = text.strip()
+    try:
+        if s.endswith("%"):
+            return float(to_si(s if s[-2:-1] == " " else f"{s[:-1]} %", "dimensionless", option))
+        return parse_number(decimal_point(s, option))
+    except (ValueError, TrackcalcError) as exc:
+        if isinstance(exc, TrackcalcError) and "comma" in str(exc):
+            raise CaseFileError(str(exc)) from None
+        raise CaseFileError(f"{option} {text!r}: {s!r} is not a slip (a number such as 0.2, or "
+                            "a percentage such as 20%)") from None
+
+
+def parse_slip_range(text: str, option: str = "--slip") -> tuple[float, float, int]:
+    """``START:STOP:NUM`` of a slip sweep: slips as :func:`parse_slip` reads them, NUM whole.
+
+    Slips are fractions: a range whose ends lie in (1, 100] and carry no ``%``
+    was almost surely written in percent, and is refused with the fraction
+    meant (``0:60:25``: did you mean ``0:0.6:25``?).  Ends up to 2 are left to the
+    range check: ``1.2`` is as likely a slip mistyped as a percentage.
+    """
+    parts = text.split(":")
+    if len(parts) != 3:
+        raise CaseFileError(f"{option} {text!r} must be START:STOP:NUM, e.g. 0:0.6:25 or "
+                            "0%:60%:25")
+    start, stop = (parse_slip(part, option) for part in parts[:2])
+    count = parts[2].strip()
+    if not re.fullmatch(r"[0-9]+", count, flags=re.ASCII):  # "3_0", full-width digits
+        raise CaseFileError(f"{option} {text!r}: the number of slips NUM = {count!r} must be a "
+                            "whole number, e.g. 0:0.6:25")
+    ends = (start, stop)
+    if not any("%" in part for part in parts[:2]) and 2 <= max(ends) <= 100 \
+            and all(0 <= v <= 100 for v in ends):
+        meant = ":".join(f"{v / 100:g}" for v in ends) + f":{count}"
+        percent = ":".join(f"{v:g}%" for v in ends) + f":{count}"
+        raise CaseFileError(f"{option} {text}: slips are fractions in [0, 1]; did you mean "
+                            f"{meant} (or {percent})?")
+    return start, stop, int(count)
 
 
 def check_model(name: str) -> None:

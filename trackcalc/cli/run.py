@@ -12,7 +12,6 @@ local pool (``--processes``) or on a dask cluster (``--scheduler``).
 from __future__ import annotations
 
 import concurrent.futures
-import re
 import sys
 import time
 import warnings
@@ -21,7 +20,6 @@ from pathlib import Path
 
 from ..analysis.uncertainty import delta_method, monte_carlo
 from ..core.errors import CaseFileError, PlausibilityWarning, TrackcalcError
-from ..core.units import parse_number
 from ..core.version import __version__
 from ..iotools.atomic import OutputTransaction
 from ..iotools.casefile import default_case
@@ -32,28 +30,13 @@ from ..models.sweep import sweep
 from ..reports import workbook  # write_workbook looked up at each call (a test replaces it)
 from ..reports.bandsheet import bands_csv_text
 from ..reports.tables import format_bands, format_table
-from .common import parse_models
+from .common import parse_models, parse_slip_range
 from .console import is_terminal, print_warnings, say
 
 __all__ = ["cmd_run", "TERMINAL_ROWS"]
 
 #: Most rows printed to a terminal (a file or a pipe gets every row).
 TERMINAL_ROWS = 400
-
-
-def _parse_slip(text: str):
-    parts = text.split(":")
-    if len(parts) != 3:
-        raise CaseFileError(f"--slip {text!r} must be START:STOP:NUM, e.g. 0:0.6:25")
-    try:  # plain ASCII decimals: float() would take "3_0" and full-width digits
-        start, stop = parse_number(parts[0].strip()), parse_number(parts[1].strip())
-        if not re.fullmatch(r"[0-9]+", parts[2].strip(), flags=re.ASCII):
-            raise ValueError(parts[2])
-        num = int(parts[2])
-    except ValueError:
-        raise CaseFileError(f"--slip {text!r} must be START:STOP:NUM with numbers, "
-                            "e.g. 0:0.6:25") from None
-    return start, stop, num
 
 
 def cmd_run(args, outputs: OutputTransaction) -> int:
@@ -72,7 +55,7 @@ def cmd_run(args, outputs: OutputTransaction) -> int:
     run = case.run
     models = parse_models(args.model) if args.model else list(run.models)
     if args.slip:
-        start, stop, num = _parse_slip(args.slip)
+        start, stop, num = parse_slip_range(args.slip)
     else:
         start, stop, num = run.slip_start, run.slip_stop, run.slip_num
     label = "--slip " if args.slip else "[run] slip."

@@ -21,10 +21,9 @@ from ..analysis.sensitivity import (
     sobol_indices,
 )
 from ..core.errors import CaseFileError, TrackcalcError
-from ..core.units import parse_number
 from ..core.version import __version__
 from ..iotools.atomic import OutputTransaction
-from .common import add_report_targets, check_model, load_case_arg, with_file
+from .common import add_report_targets, check_model, load_case_arg, parse_slip, with_file
 from .console import print_warnings, say
 
 try:  # the pictures of -o OUT.png/.pdf/.svg need matplotlib, an optional extra
@@ -38,11 +37,7 @@ _SENSITIVITY_SUFFIXES = (".csv", ".xlsx", ".png", ".pdf", ".svg")
 
 
 def _parse_one_slip(text: str) -> float:
-    try:
-        slip = parse_number(text.strip())
-    except ValueError:
-        raise CaseFileError(f"--slip {text!r} must be one slip, a number in [0, 1], e.g. 0.2") \
-            from None
+    slip = parse_slip(text)
     if not 0.0 <= slip <= 1.0:
         raise CaseFileError(f"--slip {text} is outside the valid range [0, 1]")
     return slip

@@ -22,7 +22,8 @@ import re
 
 from .errors import InputError, shown_value
 
-__all__ = ["to_si", "SI_UNITS", "STANDARD_GRAVITY", "LIKELY_UNITS", "likely_units"]
+__all__ = ["to_si", "SI_UNITS", "STANDARD_GRAVITY", "LIKELY_UNITS", "likely_units",
+           "decimal_point", "parse_number"]
 
 #: Standard acceleration of gravity g_n [m/s²], exact by definition (3rd CGPM, 1901):
 #: a mass given for a force is its weight, m g_n.
@@ -180,6 +181,7 @@ def to_si(value, kind: str, name: str, n: float | None = None) -> float:
         # Python (and pint) read "3_2.74" as 32.74 and full-width digits as digits
         raise InputError(f"{name} = {shown_value(value)} is not a number in decimal notation "
                          "(digits 0-9, a point, an exponent)")
+    text = decimal_point(text, name)
     try:
         return parse_number(text)
     except ValueError:
@@ -212,6 +214,84 @@ MAX_QUANTITY_CHARS = 100
 #: A number as a record or a quantity writes it: ASCII digits, a point, an exponent.
 _PLAIN_NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?\Z", re.ASCII)
 _LOOSE_DIGITS = re.compile(r"\d_\d")
+
+
+#: A number written with one comma between digits, and nothing else of a number around it.
+_COMMA_NUMBER = re.compile(r"(?<![\w.,])([+-]?\d+),(\d+)(?=[eE][+-]?\d|[^\w.,]|\Z)")
+#: English thousands grouping of a number below a million: 1 to 3 digits, not led by a 0,
+#: a comma and three digits ("1,500" is 1.5 in Europe and 1500 in England).
+_THOUSANDS = re.compile(r"[+-]?[1-9]\d{0,2},\d{3}\Z")
+#: Several commas, or a comma and a point, in one number: a grouping either way round.
+_GROUPED = re.compile(r"\d[\d.]*,[\d.,]*\d|\d,\d+\.\d")
+
+
+def decimal_point(text: str, name: str) -> str:
+    """``text`` with a decimal comma between digits read as a decimal point.
+
+    Engineers in most of Europe type ``"24,5 kN"``: pint and Python would read
+    it as 245 kN (a thousands separator) or stop at the comma (``"0,4 m"``:
+    0 m).  trackcalc reads one comma between digits as the decimal point,
+    everywhere a value is typed (case files, workbook inputs, the ``--slip``
+    option, the explorers' boxes), and refuses what can be read two ways.
+
+    Parameters
+    ----------
+    text : str
+        a number or a quantity string, as typed [-]
+    name : str
+        the parameter's name for the error message [-]
+
+    Returns
+    -------
+    str
+        the text with each decimal comma made a point; unchanged where it has
+        no comma between digits [-]
+
+    Raises
+    ------
+    InputError
+        for a number that is a thousands grouping in one reading and a
+        decimal in the other: ``"1,500"`` (1.5 or 1500), ``"12,345"``; and for a
+        number with several commas or a comma and a point (``"1,234,5"``,
+        ``"1.234,5"``, ``"1,234.5"``).
+
+    Notes
+    -----
+    A comma followed by other than exactly three digits, or led by a 0
+    (``"0,400 m"``), is a decimal comma whichever reading one starts from;
+    only a 1-3 digit whole number with a comma and three digits is both a
+    valid English thousands grouping and a valid European decimal.
+
+    Examples
+    --------
+    >>> decimal_point("24,5 kN", "weight"), decimal_point("0,4 m", "h")
+    ('24.5 kN', '0.4 m')
+    >>> decimal_point("2,5e3 Pa", "c_a"), decimal_point("0,400 m", "b")
+    ('2.5e3 Pa', '0.400 m')
+    >>> decimal_point("1,500 kN", "weight")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    trackcalc.core.errors.InputError: weight = '1,500 kN': the comma can be a decimal comma ...
+    """
+    if "," not in text:
+        return text
+    grouped = _GROUPED.search(text)
+    if grouped and grouped.group(0).count(",") + grouped.group(0).count(".") > 1:
+        raise InputError(f"{name} = {shown_value(text)}: {grouped.group(0)!r} groups its digits "
+                         "with commas or points; write the number with one decimal point and no "
+                         "grouping, e.g. 1234.5")
+
+    def point(m):
+        whole = m.group(0)
+        if _THOUSANDS.match(whole):
+            a, b = m.group(1), m.group(2)
+            raise InputError(f"{name} = {shown_value(text)}: the comma can be a decimal comma "
+                             f"({a.lstrip('+')}.{b.rstrip('0') or '0'}) or a thousands separator "
+                             f"({a.lstrip('+')}{b}); write {a.lstrip('+')}.{b.rstrip('0') or '0'}"
+                             f" or {a.lstrip('+')}{b}")
+        return f"{m.group(1)}.{m.group(2)}"
+
+    return _COMMA_NUMBER.sub(point, text)
 
 
 def parse_number(text: str, decimal_comma: bool = False) -> float:

@@ -17,7 +17,9 @@ from decimal import Decimal
 
 import ipywidgets as widgets
 
+from ..core.errors import InputError
 from ..core.parameters import EXIT_RULES, SINKAGE_MODES, parameter
+from ..core.units import decimal_point, parse_number
 
 __all__ = ["ValueSlider", "to_si", "from_browser", "SliderSpec", "ChoiceSpec", "SLIDERS",
            "SOIL_SHEAR_SLIDERS", "SPEED_SLIDER", "case_sliders", "EXTRA_SLIDERS", "CHOICES",
@@ -214,10 +216,15 @@ class ValueSlider:
         if self._holding:
             return
         text = change["new"].strip()
-        try:
-            value = float(text.replace(",", "."))
+        try:  # a decimal comma is a point, as in a case file; "1,500" is refused as there
+            value = parse_number(decimal_point(text, self.description))
             if not math.isfinite(value):
                 raise ValueError(text)
+        except InputError as exc:
+            self.note = f"{exc}; it keeps {self.text()}"
+            self._show(move_slider=False)
+            self._changed(change)
+            return
         except ValueError:
             self.note = f"{self.description}: {text!r} is not a number; it keeps {self.text()}"
             self._show(move_slider=False)
