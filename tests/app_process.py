@@ -1,6 +1,6 @@
 """Stopping a ``trackcalc app`` server started in its own process group.
 
-Shared by ``tests/test_app_browser.py`` and ``bench/bench_browser.py``: SIGTERM first,
+Shared by ``tests/ui/test_app_browser.py`` and ``bench/bench_browser.py``: SIGTERM first,
 so that ``trackcalc app`` stops Voilà and Voilà shuts its kernel down, then SIGKILL to
 the whole process group, so that nothing of it is left.
 """

@@ -1,8 +1,23 @@
-"""Shared fixtures."""
+"""What every test group shares: the tests folder on sys.path, the Agg backend, the
+hypothesis profile and the case fixtures.
+
+The tests sit in one folder per layer (tests/README.md); the helper modules they import by
+name (``closed_forms``, ``excel_helpers``, ``app_process``) stay in this folder, which is
+put on ``sys.path`` here, once, for every group.
+"""
 
 import os
+import sys
+from pathlib import Path
 
 os.environ.setdefault("MPLBACKEND", "Agg")
+
+#: This folder, where the helper modules are.  pytest's default import mode ("prepend")
+#: puts it first on sys.path already when it imports this file; the line below makes that
+#: independent of the import mode (``--import-mode=importlib`` adds nothing).
+TESTS = str(Path(__file__).resolve().parent)
+if TESTS not in sys.path:
+    sys.path.insert(0, TESTS)
 
 import pytest  # noqa: E402
 from hypothesis import settings  # noqa: E402

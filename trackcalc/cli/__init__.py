@@ -46,7 +46,7 @@ come with the models and the readers), and :func:`run_command` imports only
 the module of the sub-command chosen, so that ``trackcalc --version`` and
 ``--help`` answer at once (bench/bench_startup.py).  That is the one
 function-level import between trackcalc's modules
-(tests/test_architecture.py).
+(tests/package/test_architecture.py).
 """
 
 from __future__ import annotations

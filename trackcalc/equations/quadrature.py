@@ -32,7 +32,7 @@ polynomial along each panel (to degree 31) times the shear factor
 :math:`L/K` the grading depth was set for, and, with the end weights of
 :func:`graded_rule`, for pressures that behave like :math:`s^n` at an end of
 contact; other integrands are integrated to the accuracy of the 16-point
-rule on each panel.  ``tests/test_contact.py`` checks them against closed
+rule on each panel.  ``tests/equations/test_contact.py`` checks them against closed
 forms [1]_.
 
 References
@@ -82,7 +82,7 @@ def grading_levels(length_over_K):
     On a panel ``[x0, 2 x0]`` the 16-point rule integrates ``exp(-a x)`` with
     a relative error below 1e-20 for every ``a x0``; only the first panel
     ``[0, h]`` needs ``a h`` small, and ``a h <= 8`` keeps its error at
-    round-off (``tests/test_contact.py`` checks the closed forms).
+    round-off (``tests/equations/test_contact.py`` checks the closed forms).
 
     Examples
     --------

@@ -1,7 +1,7 @@
 """Writing files, the one home of it: a file appears whole or not at all.
 
 Every file trackcalc writes goes through this module, and no other module
-renames or replaces a file (``tests/test_atomic.py`` checks).  The content
+renames or replaces a file (``tests/iotools/test_atomic.py`` checks).  The content
 goes to a temporary file beside the target, ``.NAME.XXXXXXXX.tmpSUFFIX``
 (for ``book.xlsx``: ``.book.xlsx.k3j9x2ab.tmp.xlsx``, in the same folder, so
 that the rename is atomic), which is renamed onto the target once it is

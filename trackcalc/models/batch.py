@@ -366,7 +366,7 @@ def batch_sweep(case: Case, model: str, names, values, slip, *, sinkage=None, ex
     :data:`FLAT_CHUNK` sets at once, every (set, slip) point in one
     vectorised solve (:func:`_solve_flat`); their results agree with the
     serial loop over sets (:func:`_solve_sets`: :meth:`Case.replace` and the
-    model, set by set) to 1e-9 relative (``tests/test_batch.py``).  The
+    model, set by set) to 1e-9 relative (``tests/models/test_batch.py``).  The
     rigid and flexible models run the serial loop, in parallel over the
     executor's workers.
 

@@ -152,7 +152,7 @@ def _profile_rule(case: Case, length, both=False):
     graded towards both ends: where the front wheel's exit point C, or the
     span's shallowest point, comes close to the surface, :math:`z^n` is
     nearly singular there, and a single 16-point panel lost accuracy down to
-    :math:`10^{-6}` (tests/test_profiles.py).  C takes the end-singular
+    :math:`10^{-6}` (tests/equations/test_profiles.py).  C takes the end-singular
     weights when it lies on the surface (exit angle equal to the entry
     angle), and a span in the soil is split at its shallowest point, a
     lifted one at its crossings of the surface.

@@ -4,7 +4,7 @@ The sheets of the calculation workbook compose their formulas from the
 builders; a formula that carries an equation (a power, an exponential, a
 trigonometric function, a minimum) is not typed in a sheet module, so the
 Uniform sheet, the node sheets and the Inputs validation cannot drift apart.
-LibreOffice recalculates the built formulas in tests/test_excel.py.
+LibreOffice recalculates the built formulas in tests/reports/test_excel.py.
 """
 
 from __future__ import annotations

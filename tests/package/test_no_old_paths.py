@@ -22,7 +22,7 @@ import pytest
 
 import trackcalc
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 #: The modules of trackcalc 0.1 that moved into the layers (issue 16 removed the shim).
 OLD_MODULES = ("errors", "units", "soil", "pressure", "contact", "geometry", "profiles",

@@ -34,7 +34,7 @@ from trackcalc.iotools.terrain import (
     terrain_values,
 )
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 PACKAGE_DATA = ROOT / "data"
 
 

@@ -11,7 +11,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 #: What ruff checks: every folder of the repository that holds Python or notebooks.
 CHECKED = ("trackcalc", "tests", "bench", "docs", "notebooks")

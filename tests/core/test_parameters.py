@@ -30,7 +30,7 @@ from trackcalc.core.parameters import (
 )
 from trackcalc.core.units import SI_UNITS, to_si
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 ENTRIES = PARAMETERS + FIT_QUANTITIES
 NUMERIC = [p for p in ENTRIES if p.kind not in ("str", "choice")]
 TEXT_KINDS = ("str", "choice")
@@ -132,7 +132,7 @@ def test_parameter_and_by_key_find_the_entries():
 
 
 def test_the_registry_is_reached_at_its_one_home():
-    """The pre-layer path to the registry is gone (tests/test_no_old_paths.py): the registry
+    """The pre-layer path to the registry is gone (tests/package/test_no_old_paths.py): the registry
     is core.parameters, and the names of this module are its own."""
     assert registry.PARAMETERS is PARAMETERS and registry.parameter is parameter
 

@@ -18,6 +18,12 @@ import math
 
 import numpy as np
 import pytest
+from closed_forms import (  # tests/closed_forms.py (tests/conftest.py puts tests/ on sys.path)
+    linear_thrust,
+    multipeak_thrust,
+    triangle_thrust,
+    uniform_thrust,
+)
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.integrate import quad
@@ -50,14 +56,6 @@ L_OVER_K = [1.0, 2.0, 10.0, 60.0, 300.0, 1000.0, 5000.0]
 def slip_rtol(i):
     """Relative tolerance of a flat-track thrust at slip ``i`` (module docstring)."""
     return 64 * EPS if np.ndim(i) == 0 else np.full(np.shape(i), 64 * EPS)
-
-
-from closed_forms import (  # noqa: E402 - the tests folder is on sys.path
-    linear_thrust,
-    multipeak_thrust,
-    triangle_thrust,
-    uniform_thrust,
-)
 
 
 def flat(length, levels):

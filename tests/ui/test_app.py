@@ -2,7 +2,7 @@
 
 Setting a widget's value in plain Python runs the same handlers a browser
 would (TOOLING-NOTES), so the dashboard's logic is tested here;
-tests/test_app_browser.py drives the served page in Chromium.
+tests/ui/test_app_browser.py drives the served page in Chromium.
 """
 
 from __future__ import annotations
@@ -369,7 +369,7 @@ def test_main_reports_a_server_that_dies_at_start(monkeypatch, capsys):
 def test_the_app_extra_and_the_packaged_notebook():
     import tomllib
 
-    root = Path(__file__).resolve().parents[1]
+    root = Path(__file__).resolve().parents[2]
     meta = tomllib.loads((root / "pyproject.toml").read_text(encoding="utf-8"))
     extras = meta["project"]["optional-dependencies"]
     assert any(d.startswith("voila") for d in extras["app"])

@@ -1,7 +1,7 @@
 """The one writer, trackcalc/iotools/atomic.py: whole files or none, nothing replaced by surprise.
 
-The command line's transaction is tested end to end in tests/test_cli.py and
-tests/test_input_edges.py; here: that no other module renames a file, that
+The command line's transaction is tested end to end in tests/cli/test_cli.py and
+tests/cli/test_input_edges.py; here: that no other module renames a file, that
 write_atomic makes the same checks as the transaction (so every writer
 refuses a symbolic link, a read-only file and a workbook open in
 LibreOffice), and that an interrupt between two renames leaves no mix.
@@ -25,7 +25,7 @@ from trackcalc.iotools.atomic import (
     write_atomic,
 )
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 PACKAGE = ROOT / "trackcalc"
 
 #: ``module.function`` calls that rename or replace a file.

@@ -208,7 +208,7 @@ def test_case_file_doc_is_generated_from_the_parameters():
     # docs/case-file.md carries the key table of PARAMETERS; it must be current
     from pathlib import Path
 
-    script = Path(__file__).resolve().parents[1] / "docs" / "gen_case_table.py"
+    script = Path(__file__).resolve().parents[2] / "docs" / "gen_case_table.py"
     out = subprocess.run([sys.executable, str(script), "--check"], capture_output=True,
                          text=True)
     assert out.returncode == 0, out.stdout + out.stderr

@@ -19,6 +19,7 @@ import subprocess
 import sys
 import zipfile
 
+import excel_helpers as xh  # tests/excel_helpers.py (tests/conftest.py puts tests/ on sys.path)
 import numpy as np
 import pytest
 
@@ -29,9 +30,6 @@ from trackcalc.iotools.workbook_reader import read_case_from_workbook, read_work
 from trackcalc.models.case import make_run
 from trackcalc.reports import workbook
 from trackcalc.reports.workbook.cells import wrapped_lines
-
-sys.path.insert(0, __file__.rsplit("/", 1)[0])
-import excel_helpers as xh  # noqa: E402
 
 ALL = list(trackcalc.MODELS)
 

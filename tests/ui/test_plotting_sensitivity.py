@@ -13,7 +13,7 @@ from trackcalc.core.errors import InputError
 from trackcalc.models.case import Uncertainty
 from trackcalc.ui.plotting import plot_sobol, plot_tornado
 
-matplotlib.use("Agg")  # no display, as tests/test_plotting.py
+matplotlib.use("Agg")  # no display, as tests/ui/test_plotting.py
 
 
 @pytest.fixture(autouse=True)

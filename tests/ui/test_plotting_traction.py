@@ -25,7 +25,7 @@ from trackcalc.ui.plotting import (
     plot_traction_residuals,
 )
 
-matplotlib.use("Agg")  # no display, as tests/test_plotting.py
+matplotlib.use("Agg")  # no display, as tests/ui/test_plotting.py
 
 MODELS = ["uniform", "trapezoidal"]
 

@@ -12,13 +12,13 @@ numbers near 1 and -1 keeps about ``eps / (x/2)`` relative, at most 1e-14;
 below, the Taylor series to x^7 is truncated at x^8/9!, below 5e-15 of the
 factor.  So 2e-14 relative against the 50-digit reference (measured worst:
 5e-15).  Against the integrator (graded Gauss nodes, exact to round-off on
-this integrand: tests/test_contact.py) 64 eps more.
+this integrand: tests/equations/test_contact.py) 64 eps more.
 """
 
 import math
-import sys
 import warnings
 
+import closed_forms  # tests/closed_forms.py (tests/conftest.py puts tests/ on sys.path)
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -33,9 +33,6 @@ from trackcalc.equations.contact import (
 )
 from trackcalc.equations.quadrature import graded_nodes, grading_levels
 from trackcalc.equations.soil import shear_stress_development
-
-sys.path.insert(0, __file__.rsplit("/", 1)[0])
-import closed_forms  # noqa: E402 - the tests folder is on sys.path
 
 EPS = np.finfo(float).eps
 B, L, W = 0.4, 1.5, 12e3

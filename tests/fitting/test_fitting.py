@@ -463,7 +463,7 @@ def test_plate_fit_is_equivariant_in_the_pressure_unit(k, n, scale):
 
 # ---------------------------------------------------------------------------
 # documentation (the layering, no matplotlib or ipywidgets in fitting and the
-# record readers, is checked by tests/test_cli_fit.py in the subprocess it runs)
+# record readers, is checked by tests/cli/test_cli_fit.py in the subprocess it runs)
 
 
 PUBLIC = [fitting.fit_pressure_sinkage, fitting.fit_bekker, fitting.bekker_two_plate,

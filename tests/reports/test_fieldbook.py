@@ -10,12 +10,12 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import sys
 import time
 import tomllib
 import warnings
 from types import SimpleNamespace
 
+import excel_helpers as xh  # tests/excel_helpers.py (tests/conftest.py puts tests/ on sys.path)
 import numpy as np
 import pandas as pd
 import pytest
@@ -27,9 +27,6 @@ from trackcalc.iotools.datafiles import sample_records
 from trackcalc.iotools.soiltoml import traction_case_toml, traction_fit_toml
 from trackcalc.iotools.traction import read_traction_records
 from trackcalc.reports import fieldbook
-
-sys.path.insert(0, __file__.rsplit("/", 1)[0])
-import excel_helpers as xh  # noqa: E402
 
 SHEETS = ["Summary", "Charts", "Records", "Curves", "Chart data"]
 

@@ -15,6 +15,8 @@ import math
 import numpy as np
 import pandas as pd
 import pytest
+from closed_forms import linear_thrust  # tests/closed_forms.py, on sys.path (tests/conftest.py)
+from closed_forms import uniform_thrust as wong_uniform
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -24,10 +26,6 @@ from trackcalc.models import MODELS, contact_profile, trapezoidal_track, uniform
 
 EPS = np.finfo(float).eps
 SETTINGS = settings(max_examples=25, deadline=None)
-
-
-from closed_forms import linear_thrust  # noqa: E402 - the tests folder is on sys.path
-from closed_forms import uniform_thrust as wong_uniform  # noqa: E402
 
 
 def params(case):
@@ -350,6 +348,6 @@ def test_every_sweep_column_is_in_the_nomenclature():
 
     from trackcalc.models import DIAGNOSTIC_COLUMNS
 
-    text = (Path(__file__).resolve().parents[1] / "docs" / "nomenclature.md").read_text()
+    text = (Path(__file__).resolve().parents[2] / "docs" / "nomenclature.md").read_text()
     columns = list(trackcalc.RESULT_COLUMNS) + [c for _, c, _ in DIAGNOSTIC_COLUMNS]
     assert [c for c in columns if f"`{c}`" not in text] == []
