@@ -18,7 +18,6 @@ import textwrap
 from pathlib import Path
 
 import ipywidgets as widgets
-import matplotlib
 import openpyxl
 import pytest
 
@@ -37,8 +36,6 @@ from trackcalc.ui.app import (
     voila_command,
     workbook_bytes,
 )
-
-matplotlib.use("Agg")  # no display: the explorer shows its figure as an image
 
 FLAT = ("uniform", "trapezoidal")
 

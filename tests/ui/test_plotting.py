@@ -4,7 +4,6 @@ import io
 import subprocess
 import sys
 
-import matplotlib
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
@@ -34,8 +33,6 @@ from trackcalc.ui.plotting import (
     update_track_shape,
 )
 
-matplotlib.use("Agg")  # no display; set here because the lead owns conftest.py
-
 MODELS = ["uniform", "trapezoidal"]
 
 
@@ -44,10 +41,8 @@ def df(case):  # case: the default case, from conftest.py
     return trackcalc.sweep(case, MODELS)
 
 
-@pytest.fixture(autouse=True)
-def _close_figures():
-    yield
-    plt.close("all")
+#: every figure a test draws is closed after it (tests/ui/conftest.py)
+pytestmark = pytest.mark.usefixtures("close_figures")
 
 
 def _integrals(x, p):

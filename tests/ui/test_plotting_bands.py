@@ -4,23 +4,19 @@ from __future__ import annotations
 
 import dataclasses
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
 
-matplotlib.use("Agg")
-
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
-
-from trackcalc import default_case  # noqa: E402
-from trackcalc.analysis.uncertainty import (  # noqa: E402
+from trackcalc import default_case
+from trackcalc.analysis.uncertainty import (
     delta_method,
     monte_carlo,
     running_statistics,
 )
-from trackcalc.core.errors import InputError  # noqa: E402
-from trackcalc.models.case import Uncertainty  # noqa: E402
-from trackcalc.ui.plotting import plot_bands, plot_convergence  # noqa: E402
+from trackcalc.core.errors import InputError
+from trackcalc.models.case import Uncertainty
+from trackcalc.ui.plotting import plot_bands, plot_convergence
 
 SLIPS = [0.05, 0.1, 0.2, 0.4]
 

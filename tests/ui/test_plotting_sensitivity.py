@@ -2,7 +2,6 @@
 
 import dataclasses
 
-import matplotlib
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
@@ -13,13 +12,8 @@ from trackcalc.core.errors import InputError
 from trackcalc.models.case import Uncertainty
 from trackcalc.ui.plotting import plot_sobol, plot_tornado
 
-matplotlib.use("Agg")  # no display, as tests/ui/test_plotting.py
-
-
-@pytest.fixture(autouse=True)
-def _close_figures():
-    yield
-    plt.close("all")
+#: every figure a test draws is closed after it (tests/ui/conftest.py)
+pytestmark = pytest.mark.usefixtures("close_figures")
 
 
 @pytest.fixture(scope="module")

@@ -25,15 +25,11 @@ from trackcalc.ui.plotting import (
     plot_traction_residuals,
 )
 
-matplotlib.use("Agg")  # no display, as tests/ui/test_plotting.py
-
 MODELS = ["uniform", "trapezoidal"]
 
 
-@pytest.fixture(autouse=True)
-def _close_figures():
-    yield
-    plt.close("all")
+#: every figure a test draws is closed after it (tests/ui/conftest.py)
+pytestmark = pytest.mark.usefixtures("close_figures")
 
 
 @pytest.fixture(scope="module")

@@ -13,7 +13,6 @@ import html
 import warnings
 
 import ipywidgets as widgets
-import matplotlib
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
@@ -38,8 +37,6 @@ from trackcalc.ui.widgets import (
     ModelExplorer,
     ValueSlider,
 )
-
-matplotlib.use("Agg")  # no display; set here because the lead owns conftest.py
 
 MODELS = ["uniform", "trapezoidal"]
 
