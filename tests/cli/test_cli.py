@@ -13,13 +13,7 @@ import trackcalc
 from trackcalc.cli import main
 
 
-def run_cli(*args, cwd=None):
-    """Run the real console entry point in a subprocess."""
-    return subprocess.run([sys.executable, "-m", "trackcalc.cli", *args], capture_output=True,
-                          text=True, cwd=cwd)
-
-
-def test_run_default_prints_table_and_writes_csv(tmp_path):
+def test_run_default_prints_table_and_writes_csv(tmp_path, run_cli):
     out = tmp_path / "res.csv"
     r = run_cli("run", "-o", str(out))
     assert r.returncode == 0, r.stderr
@@ -77,7 +71,7 @@ def test_init_writes_a_loadable_commented_case(tmp_path):
         (["run", "-o", "no/such/dir/out.csv"], ["folder", "does not exist"]),
     ],
 )
-def test_errors_are_one_line_without_output(tmp_path, args, words):
+def test_errors_are_one_line_without_output(tmp_path, args, words, run_cli):
     r = run_cli(*args, cwd=tmp_path)
     assert r.returncode == 2
     lines = r.stderr.strip().splitlines()
@@ -100,7 +94,8 @@ def test_errors_are_one_line_without_output(tmp_path, args, words):
         ("[soil]", "[soil", ["malformed TOML", "line 8"]),
     ],
 )
-def test_bad_case_file_fails_cleanly_and_keeps_old_output(tmp_path, case_file, old, new, words):
+def test_bad_case_file_fails_cleanly_and_keeps_old_output(tmp_path, case_file, old, new, words,
+                                                          run_cli):
     path = case_file([(old, new)])
     out = tmp_path / "old.csv"
     out.write_text("previous results\n")
@@ -213,8 +208,8 @@ def test_a_closed_stdout_before_any_output(tmp_path):
     (["plain/out.csv"], ["-o plain/out.csv", "plain is not a folder"]),
     (["r.csv", "./r.csv"], ["-o r.csv is given twice"]),
 ])
-def test_output_targets_are_checked_before_anything_is_computed_or_printed(tmp_path, outs,
-                                                                          words):
+def test_output_targets_are_checked_before_anything_is_computed_or_printed(tmp_path, outs, words,
+                                                                           run_cli):
     (tmp_path / "sub").mkdir()
     (tmp_path / "plain").write_text("a file\n")
     before = sorted(p.name for p in tmp_path.iterdir())
@@ -245,7 +240,7 @@ def test_an_unwritable_folder_is_refused_before_the_run(tmp_path, monkeypatch, c
 
 @pytest.mark.skipif(not hasattr(os, "geteuid") or os.geteuid() == 0,
                     reason="root writes into a read-only folder")
-def test_a_read_only_folder_is_refused_before_the_run(tmp_path):
+def test_a_read_only_folder_is_refused_before_the_run(tmp_path, run_cli):
     ro = tmp_path / "ro"
     ro.mkdir()
     ro.chmod(0o500)
@@ -306,7 +301,7 @@ def _umask():
     return mask
 
 
-def test_fit_toml_target_is_checked_before_the_fit(tmp_path):
+def test_fit_toml_target_is_checked_before_the_fit(tmp_path, run_cli):
     from trackcalc.iotools.datafiles import sample_records
 
     r = run_cli("fit-shear", str(sample_records("shear-rubber")), "--toml", "nodir/soil.toml",
@@ -318,7 +313,7 @@ def test_fit_toml_target_is_checked_before_the_fit(tmp_path):
 # --------------------------------------------------------------------------- plausibility
 
 
-def test_a_unit_slip_is_one_warning_line_and_the_run_goes_on(tmp_path, case_file):
+def test_a_unit_slip_is_one_warning_line_and_the_run_goes_on(tmp_path, case_file, run_cli):
     # slips that leave a track the soil can carry (weight = 24 N on a 400 m track does
     # not sink it, and is refused: test_a_unit_slip_that_breaks_the_case_is_refused)
     path = case_file([('drawbar_height = "400 mm"', "drawbar_height = 400"),
@@ -336,7 +331,7 @@ def test_a_unit_slip_is_one_warning_line_and_the_run_goes_on(tmp_path, case_file
     assert out.exists()
 
 
-def test_a_unit_slip_that_breaks_the_case_is_refused(tmp_path, case_file):
+def test_a_unit_slip_that_breaks_the_case_is_refused(tmp_path, case_file, run_cli):
     path = case_file([('width = "400 mm"', "width = 400"), ('weight = "24 kN"', "weight = 24")])
     out = tmp_path / "r.csv"
     r = run_cli("run", str(path), "--model", "uniform", "-o", str(out))
@@ -348,7 +343,7 @@ def test_a_unit_slip_that_breaks_the_case_is_refused(tmp_path, case_file):
     assert not out.exists()
 
 
-def test_a_plausible_case_prints_no_warning(case_file):
+def test_a_plausible_case_prints_no_warning(case_file, run_cli):
     r = run_cli("run", str(case_file()), "--model", "uniform", "--slip", "0.2:0.2:1")
     assert r.returncode == 0 and r.stderr == ""
 

@@ -18,15 +18,9 @@ RUBBER = str(sample_records("shear-rubber"))
 STEEL = str(sample_records("shear-steel"))
 
 
-def run(capsys, *args):
-    code = main(list(args))
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def test_fit_sinkage_prints_intervals_and_writes_the_soil_table(capsys, tmp_path):
+def test_fit_sinkage_prints_intervals_and_writes_the_soil_table(tmp_path, run_main):
     out_toml = tmp_path / "soil.toml"
-    code, out, err = run(capsys, "fit-sinkage", SINKAGE, "--toml", str(out_toml))
+    code, out, err = run_main("fit-sinkage", SINKAGE, "--toml", str(out_toml))
     assert code == 0 and err == ""
     fit = read_sinkage_csv(SINKAGE).fit()
     for word in ("plate", "nls", "log", "k_c", "k_phi", "95 % interval", "kN/m^(n+1)",
@@ -52,12 +46,12 @@ def test_fit_sinkage_prints_intervals_and_writes_the_soil_table(capsys, tmp_path
     assert df["drawbar_pull_N"].iloc[0] > 0
 
 
-def test_fit_sinkage_two_plates_prints_the_closed_form(capsys, tmp_path):
+def test_fit_sinkage_two_plates_prints_the_closed_form(tmp_path, run_main):
     lines = [ln for ln in sample_records("sinkage").read_text().splitlines()
              if not ln.startswith("B,")]
     two = tmp_path / "two.csv"
     two.write_text("\n".join(lines) + "\n")
-    code, out, _ = run(capsys, "fit-sinkage", str(two))
+    code, out, _ = run_main("fit-sinkage", str(two))
     assert code == 0
     assert "two-plate closed form at n = " in out
 
@@ -65,11 +59,11 @@ def test_fit_sinkage_two_plates_prints_the_closed_form(capsys, tmp_path):
 @pytest.mark.parametrize("surface, keys", [("rubber", {"c_a", "delta", "K"}),
                                            ("steel", {"c", "phi"})])
 @pytest.mark.parametrize("method", ["peaks", "joint"])
-def test_fit_shear_surfaces_and_methods(capsys, tmp_path, surface, keys, method):
+def test_fit_shear_surfaces_and_methods(tmp_path, surface, keys, method, run_main):
     out_toml = tmp_path / "shear.toml"
     path = RUBBER if surface == "rubber" else STEEL
-    code, out, err = run(capsys, "fit-shear", path, "--surface", surface, "--method", method,
-                         "--toml", str(out_toml))
+    code, out, err = run_main("fit-shear", path, "--surface", surface, "--method", method,
+                              "--toml", str(out_toml))
     assert code == 0 and err == ""
     fit = read_shear_csv(path).fit(surface, method)
     soil = tomllib.loads(out_toml.read_text())["soil"]
@@ -79,35 +73,35 @@ def test_fit_shear_surfaces_and_methods(capsys, tmp_path, surface, keys, method)
         assert word in out, word
 
 
-def test_fit_shear_default_is_rubber_peaks(capsys):
-    code, out, _ = run(capsys, "fit-shear", RUBBER)
+def test_fit_shear_default_is_rubber_peaks(run_main):
+    code, out, _ = run_main("fit-shear", RUBBER)
     assert code == 0
     assert "(rubber)" in out and "c_a + p tan delta" in out
     assert "[soil] values from the line through the peaks and the mean K" in out
 
 
-def test_fit_warnings_go_to_stderr_and_the_command_succeeds(capsys, tmp_path):
+def test_fit_warnings_go_to_stderr_and_the_command_succeeds(tmp_path, run_main):
     # two plates whose k barely differ and a low-pressure noise: k_c comes out negative
     rows = ["plate,width_mm,sinkage_mm,pressure_kPa"]
     for label, width, ps in (("A", 50, (30.0, 48.0, 64.0)), ("B", 100, (31.0, 49.0, 65.0))):
         rows += [f"{label},{width},{z},{p}" for z, p in zip((10, 20, 30), ps, strict=True)]
     path = tmp_path / "neg.csv"
     path.write_text("\n".join(rows) + "\n")
-    code, out, err = run(capsys, "fit-sinkage", str(path), "--toml", str(tmp_path / "s.toml"))
+    code, out, err = run_main("fit-sinkage", str(path), "--toml", str(tmp_path / "s.toml"))
     assert code == 0
     assert "trackcalc: warning: all plates: k_c = " in err and "is negative" in err
     assert (tmp_path / "s.toml").exists()
 
 
-def test_per_plate_fits_one_plate(capsys, tmp_path):
+def test_per_plate_fits_one_plate(tmp_path, run_main):
     lines = [ln for ln in sample_records("sinkage").read_text().splitlines()
              if not ln.startswith(("B,", "C,"))]
     one = tmp_path / "one.csv"
     one.write_text("\n".join(lines) + "\n")
-    code, out, err = run(capsys, "fit-sinkage", str(one), "--per-plate")
+    code, out, err = run_main("fit-sinkage", str(one), "--per-plate")
     assert code == 0 and "k_c" not in out and " nls " in out
-    code, _, err = run(capsys, "fit-sinkage", str(one), "--per-plate", "--toml",
-                       str(tmp_path / "x.toml"))
+    code, _, err = run_main("fit-sinkage", str(one), "--per-plate", "--toml",
+                            str(tmp_path / "x.toml"))
     assert code == 2 and "--per-plate" in err
     assert not (tmp_path / "x.toml").exists()
 
@@ -133,12 +127,11 @@ BAD = [
 
 
 @pytest.mark.parametrize("command, text, words", BAD, ids=[b[2][0][:40] for b in BAD])
-def test_bad_records_fail_with_one_line_and_write_nothing(capsys, tmp_path, command, text,
-                                                          words):
+def test_bad_records_fail_with_one_line_and_write_nothing(tmp_path, command, text, words, run_main):
     path = tmp_path / "bad.csv"
     path.write_text(text)
     out_toml = tmp_path / "out.toml"
-    code, out, err = run(capsys, command, str(path), "--toml", str(out_toml))
+    code, out, err = run_main(command, str(path), "--toml", str(out_toml))
     assert code == 2
     lines = err.splitlines()
     assert len(lines) == 1 and lines[0].startswith(f"trackcalc: error: {path}, line")
@@ -147,27 +140,27 @@ def test_bad_records_fail_with_one_line_and_write_nothing(capsys, tmp_path, comm
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.csv"]
 
 
-def test_existing_output_is_kept_unless_forced(capsys, tmp_path):
+def test_existing_output_is_kept_unless_forced(tmp_path, run_main):
     out_toml = tmp_path / "soil.toml"
     out_toml.write_text("keep me\n")
-    code, _, err = run(capsys, "fit-shear", RUBBER, "--toml", str(out_toml))
+    code, _, err = run_main("fit-shear", RUBBER, "--toml", str(out_toml))
     assert code == 2 and "exists; use --force" in err
     assert out_toml.read_text() == "keep me\n"
-    code, _, _ = run(capsys, "fit-shear", RUBBER, "--toml", str(out_toml), "--force")
+    code, _, _ = run_main("fit-shear", RUBBER, "--toml", str(out_toml), "--force")
     assert code == 0 and "c_a = " in out_toml.read_text()
-    code, _, err = run(capsys, "fit-shear", RUBBER, "--toml", str(tmp_path / "no" / "x.toml"))
+    code, _, err = run_main("fit-shear", RUBBER, "--toml", str(tmp_path / "no" / "x.toml"))
     assert code == 2 and "does not exist" in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["soil.toml"]  # no temporary left
 
 
-def test_bad_options(capsys, tmp_path):
-    code, _, err = run(capsys, "fit-shear", RUBBER, "--confidence", "1.5")
+def test_bad_options(capsys, tmp_path, run_main):
+    code, _, err = run_main("fit-shear", RUBBER, "--confidence", "1.5")
     assert code == 2 and "confidence = 1.5" in err
     with pytest.raises(SystemExit) as info:
         main(["fit-shear", RUBBER, "--surface", "wood"])
     assert info.value.code == 2
     assert "invalid choice: 'wood'" in capsys.readouterr().err
-    code, _, err = run(capsys, "fit-sinkage", str(tmp_path / "missing.csv"))
+    code, _, err = run_main("fit-sinkage", str(tmp_path / "missing.csv"))
     assert code == 2 and "missing.csv: cannot read the file" in err
 
 

@@ -7,7 +7,7 @@ import openpyxl
 import pandas as pd
 import pytest
 
-from trackcalc import cli, default_case
+from trackcalc import default_case
 from trackcalc.analysis.sensitivity import one_at_a_time, sobol_indices
 from trackcalc.cli import sensitivity as cli_sensitivity
 from trackcalc.iotools.casefile import default_case_text
@@ -20,15 +20,9 @@ def case_file(tmp_path_factory):
     return path
 
 
-def run(capsys, *argv):
-    code = cli.main(["sensitivity", *map(str, argv)])
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def test_prints_both_tables_in_display_units(capsys, case_file):
-    code, out, err = run(capsys, case_file, "--slip", "0.2", "--model", "uniform",
-                         "--keys", "soil.K,soil.c_a", "--samples", "64")
+def test_prints_both_tables_in_display_units(case_file, run_main):
+    code, out, err = run_main("sensitivity", case_file, "--slip", "0.2", "--model", "uniform",
+                              "--keys", "soil.K,soil.c_a", "--samples", "64")
     assert code == 0, err
     assert "the case gives no uncertainty: every key moved by +-10 %" in out
     assert "one at a time, uniform model, drawbar_pull_N at slip 0.2: 15.12 kN" in out
@@ -38,11 +32,11 @@ def test_prints_both_tables_in_display_units(capsys, case_file):
     assert f"{r['swing'] / 1e3:>10.4g}" in out  # the swing in kN, as the function gives it
 
 
-def test_writes_csv_xlsx_png(capsys, case_file, tmp_path):
+def test_writes_csv_xlsx_png(case_file, tmp_path, run_main):
     csv, xlsx, png = tmp_path / "s.csv", tmp_path / "s.xlsx", tmp_path / "t.png"
-    code, out, err = run(capsys, case_file, "--slip", "0.3", "--model", "uniform",
-                         "--keys", "K,c_a,delta", "--samples", "32", "--seed", "4",
-                         "-o", csv, "-o", xlsx, "-o", png)
+    code, out, err = run_main("sensitivity", case_file, "--slip", "0.3", "--model", "uniform",
+                              "--keys", "K,c_a,delta", "--samples", "32", "--seed", "4",
+                              "-o", csv, "-o", xlsx, "-o", png)
     assert code == 0, err
     table = pd.read_csv(csv)
     s = sobol_indices(default_case(), "uniform", 0.3, names="K,c_a,delta", n=32, seed=4)
@@ -55,20 +49,21 @@ def test_writes_csv_xlsx_png(capsys, case_file, tmp_path):
     assert png.stat().st_size > 1000 and png.read_bytes()[:4] == b"\x89PNG"
 
 
-def test_samples_zero_is_one_at_a_time_only(capsys, case_file):
-    code, out, _ = run(capsys, case_file, "--slip", "0.2", "--model", "uniform",
-                       "--keys", "K", "--samples", "0")
+def test_samples_zero_is_one_at_a_time_only(case_file, run_main):
+    code, out, _ = run_main("sensitivity", case_file, "--slip", "0.2", "--model", "uniform",
+                            "--keys", "K", "--samples", "0")
     assert code == 0 and "one at a time" in out and "Sobol" not in out, out
 
 
-def test_correlated_case_warns_on_one_line(capsys, tmp_path):
+def test_correlated_case_warns_on_one_line(tmp_path, run_main):
     text = default_case_text()
     text = text.replace('c_a = "2.69 kPa"', 'c_a = { value = "2.69 kPa", sd = "0.2 kPa" }')
     text = text.replace('delta = "29.9 deg"', 'delta = { value = "29.9 deg", sd = "0.5 deg" }')
     text += '\n[correlation]\n"soil.c_a, soil.delta" = -0.9\n'
     path = tmp_path / "corr.toml"
     path.write_text(text, encoding="utf-8")
-    code, out, err = run(capsys, path, "--slip", "0.2", "--model", "uniform", "--samples", "16")
+    code, out, err = run_main("sensitivity", path, "--slip", "0.2", "--model", "uniform",
+                              "--samples", "16")
     # the reader reads uncertain values and [correlation] (issue 12): a user error here
     # (exit 2) is a regression of the reader or of the command, not a reason to skip
     assert code == 0, err
@@ -77,7 +72,7 @@ def test_correlated_case_warns_on_one_line(capsys, tmp_path):
     assert "case sd" in out
 
 
-def test_correlated_case_warns_on_one_line_given_the_case(capsys, case_file, monkeypatch):
+def test_correlated_case_warns_on_one_line_given_the_case(case_file, monkeypatch, run_main):
     import dataclasses
 
     from trackcalc.models.case import Uncertainty
@@ -85,8 +80,8 @@ def test_correlated_case_warns_on_one_line_given_the_case(capsys, case_file, mon
     case = dataclasses.replace(default_case(), uncertainty=Uncertainty(
         ("soil.c_a", "soil.delta"), (200.0, 0.5), ((1.0, -0.9), (-0.9, 1.0))))
     monkeypatch.setattr(cli_sensitivity, "load_case_arg", lambda path: case)
-    code, out, err = run(capsys, case_file, "--slip", "0.2", "--model", "uniform",
-                         "--samples", "16")
+    code, out, err = run_main("sensitivity", case_file, "--slip", "0.2", "--model", "uniform",
+                              "--samples", "16")
     assert code == 0, err
     lines = err.splitlines()
     assert len(lines) == 1 and lines[0].startswith("trackcalc: warning: Sobol indices assume")
@@ -104,14 +99,15 @@ def test_correlated_case_warns_on_one_line_given_the_case(capsys, case_file, mon
     (["--slip", "0.2", "--keys", "nonsense", "--model", "uniform"], "not a case key"),
     (["--slip", "0.2", "-o", "out.txt"], "unknown output format '.txt'"),
 ])
-def test_errors_are_one_line(capsys, case_file, tmp_path, monkeypatch, argv, match):
+def test_errors_are_one_line(case_file, tmp_path, monkeypatch, argv, match, run_main):
     monkeypatch.chdir(tmp_path)
-    code, out, err = run(capsys, case_file, *argv)
+    code, out, err = run_main("sensitivity", case_file, *argv)
     assert code == 2
     assert err.count("\n") == 1 and err.startswith("trackcalc: error:") and match in err
     assert not list(tmp_path.iterdir())  # nothing written
 
 
-def test_bad_output_folder_fails_before_work(capsys, case_file, tmp_path):
-    code, out, err = run(capsys, case_file, "--slip", "0.2", "-o", tmp_path / "no" / "x.csv")
+def test_bad_output_folder_fails_before_work(case_file, tmp_path, run_main):
+    code, out, err = run_main("sensitivity", case_file, "--slip", "0.2", "-o",
+                              tmp_path / "no" / "x.csv")
     assert code == 2 and "does not exist" in err and out == ""

@@ -199,37 +199,34 @@ def test_a_long_garbage_unit_string_is_refused_at_once():
 # --------------------------------------------------------------------------- output targets
 
 
-def _run(*args, cwd=None):
-    from trackcalc.cli import main
-
-    return main(list(args))
-
-
-def test_a_workbook_open_in_libreoffice_is_not_replaced(tmp_path, capsys):
+def test_a_workbook_open_in_libreoffice_is_not_replaced(tmp_path, run_main):
     out = tmp_path / "book.xlsx"
     out.write_bytes(b"old")
     (tmp_path / ".~lock.book.xlsx#").write_text("user,host,...")
-    assert _run("run", "--model", "uniform", "-o", str(out)) == 2
-    assert "is open in LibreOffice" in capsys.readouterr().err
+    code, _, err = run_main("run", "--model", "uniform", "-o", str(out))
+    assert code == 2
+    assert "is open in LibreOffice" in err
     assert out.read_bytes() == b"old"
 
 
-def test_read_only_and_linked_targets_are_refused(tmp_path, capsys):
+def test_read_only_and_linked_targets_are_refused(tmp_path, run_main):
     ro = tmp_path / "ro.csv"
     ro.write_text("old")
     ro.chmod(0o444)
-    assert _run("run", "--model", "uniform", "-o", str(ro)) == 2
-    assert "exists and is read-only" in capsys.readouterr().err
+    code, _, err = run_main("run", "--model", "uniform", "-o", str(ro))
+    assert code == 2
+    assert "exists and is read-only" in err
     real = tmp_path / "real.csv"
     real.write_text("old")
     link = tmp_path / "link.csv"
     link.symlink_to(real)
-    assert _run("run", "--model", "uniform", "-o", str(link)) == 2
-    assert "is a symbolic link to" in capsys.readouterr().err
+    code, _, err = run_main("run", "--model", "uniform", "-o", str(link))
+    assert code == 2
+    assert "is a symbolic link to" in err
     assert real.read_text() == "old" and link.is_symlink()
 
 
-def test_a_killed_runs_temporary_file_is_cleaned_up_later(tmp_path):
+def test_a_killed_runs_temporary_file_is_cleaned_up_later(tmp_path, run_main):
     import os
     import time
 
@@ -240,7 +237,8 @@ def test_a_killed_runs_temporary_file_is_cleaned_up_later(tmp_path):
     fresh.write_text("y")
     old = time.time() - 2 * 3600
     os.utime(stale, (old, old))
-    assert _run("run", "--model", "uniform", "--slip", "0.1:0.1:1", "-o", str(out)) == 0
+    code, _, _ = run_main("run", "--model", "uniform", "--slip", "0.1:0.1:1", "-o", str(out))
+    assert code == 0
     assert out.exists() and not stale.exists() and fresh.exists()
 
 
