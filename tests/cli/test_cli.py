@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from isolation import loaded_modules  # tests/isolation.py
 
 import trackcalc
 from trackcalc.cli import main
@@ -139,15 +140,14 @@ def test_run_prints_the_shared_table(capsys):
 
 def test_version_and_help_load_no_numpy():
     """`trackcalc --version` and `--help` answer without numpy, pandas, scipy or pint (start-up)."""
-    code = ("import sys, trackcalc.cli\n"
+    code = ("import trackcalc.cli\n"
             "for argv in (['--version'], ['--help'], ['run', '--help']):\n"
             "    try:\n"
             "        trackcalc.cli.main(argv)\n"
             "    except SystemExit:\n"
-            "        pass\n"
-            "heavy = ('numpy', 'pandas', 'scipy', 'pint', 'openpyxl', 'matplotlib')\n"
-            "print('LOADED', sorted(m for m in heavy if m in sys.modules))\n")
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+            "        pass\n")
+    heavy = ("numpy", "pandas", "scipy", "pint", "openpyxl", "matplotlib")
+    _, r = loaded_modules(code, heavy)  # its output ends with the line LOADED [...]
     assert r.returncode == 0, r.stderr
     assert r.stdout.splitlines()[-1] == "LOADED []"
     assert f"trackcalc {trackcalc.__version__}" in r.stdout and "run --help" not in r.stderr

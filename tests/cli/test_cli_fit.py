@@ -1,10 +1,9 @@
 """The fit-sinkage and fit-shear commands: tables, the [soil] snippet, and clean failures."""
 
-import subprocess
-import sys
 import tomllib
 
 import pytest
+from isolation import loaded_modules  # tests/isolation.py
 
 import trackcalc
 from trackcalc import load_case
@@ -168,11 +167,9 @@ def test_console_entry_point_and_existing_commands(capsys):
     """The real entry point in a fresh interpreter; the fit commands (trackcalc.fitting,
     the record readers of trackcalc.iotools) load none of the user-layer libraries
     (STYLE.md)."""
-    code = ("import sys; from trackcalc.cli import main; rc = main(sys.argv[1:]); "
-            "print('LOADED', sorted(m for m in ('matplotlib', 'ipywidgets', 'IPython', "
-            "'openpyxl') if m in sys.modules)); sys.exit(rc)")
-    r = subprocess.run([sys.executable, "-c", code, "fit-shear", STEEL, "--surface", "steel"],
-                       capture_output=True, text=True)
+    code = "import sys; from trackcalc.cli import main; sys.exit(main(sys.argv[1:]))"
+    _, r = loaded_modules(code, ("matplotlib", "ipywidgets", "IPython", "openpyxl"),
+                          "fit-shear", STEEL, "--surface", "steel")  # ends LOADED [...]
     assert r.returncode == 0, r.stderr
     assert "c + p tan phi through the peaks" in r.stdout
     assert "LOADED []" in r.stdout

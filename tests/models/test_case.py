@@ -6,6 +6,7 @@ import tomllib
 
 import numpy as np
 import pytest
+from isolation import loaded_modules  # tests/isolation.py
 
 from trackcalc import CaseFileError, InputError, default_case_text, load_case, parse_case
 from trackcalc.core.parameters import MODEL_NAMES, PARAMETERS
@@ -194,14 +195,10 @@ def test_default_case_file_parses_with_tomllib():
 
 def test_import_loads_no_user_layer_libraries():
     """The equation layer imports numpy and scipy only (STYLE.md)."""
-    code = (
-        "import sys, trackcalc; trackcalc.sweep(trackcalc.default_case(), 'trapezoidal');"
-        "bad = [m for m in ('matplotlib', 'ipywidgets', 'openpyxl', 'IPython')"
-        " if m in sys.modules]; print(','.join(bad))"
-    )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True)
-    assert out.stdout.strip() == ""
+    code = "import trackcalc; trackcalc.sweep(trackcalc.default_case(), 'trapezoidal')"
+    loaded, _ = loaded_modules(code, ("matplotlib", "ipywidgets", "openpyxl", "IPython"),
+                               check=True)
+    assert loaded == []
 
 
 def test_case_file_doc_is_generated_from_the_parameters():

@@ -12,11 +12,10 @@ the same checker run on small made-up import graphs.
 from __future__ import annotations
 
 import ast
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+from isolation import loaded_modules  # tests/isolation.py
 
 ROOT = Path(__file__).resolve().parents[2]
 PACKAGE = ROOT / "trackcalc"
@@ -290,12 +289,10 @@ def test_equations_import_numpy_scipy_and_core_only():
 
 
 def test_import_trackcalc_loads_no_user_interface_library():
-    code = ("import sys, trackcalc; trackcalc.sweep(trackcalc.default_case(), 'uniform', [0.1]); "
-            "print(sorted(m for m in ('matplotlib', 'ipywidgets', 'openpyxl', 'IPython') "
-            "if m in sys.modules))")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True, cwd=ROOT)
-    assert out.stdout.strip() == "[]"
+    code = "import trackcalc; trackcalc.sweep(trackcalc.default_case(), 'uniform', [0.1])"
+    loaded, _ = loaded_modules(code, ("matplotlib", "ipywidgets", "openpyxl", "IPython"),
+                               cwd=ROOT, check=True)
+    assert loaded == []
 
 
 # --------------------------------------------------------------------------- the checker

@@ -15,13 +15,12 @@ from __future__ import annotations
 import dataclasses
 import math
 import re
-import subprocess
-import sys
 import zipfile
 
 import excel_helpers as xh  # tests/excel_helpers.py (tests/conftest.py puts tests/ on sys.path)
 import numpy as np
 import pytest
+from isolation import loaded_modules  # tests/isolation.py
 
 import trackcalc
 from trackcalc.core.errors import CaseFileError, InputError
@@ -76,11 +75,9 @@ def saved(default_book):
 # ---------------------------------------------------------------------------
 
 def test_importing_trackcalc_and_its_excel_module_does_not_load_openpyxl():
-    code = ("import sys, trackcalc, trackcalc.reports.workbook, trackcalc.iotools.workbook_reader; "
-            "print('openpyxl' in sys.modules)")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True)
-    assert out.stdout.strip() == "False"
+    code = "import trackcalc, trackcalc.reports.workbook, trackcalc.iotools.workbook_reader"
+    loaded, _ = loaded_modules(code, ("openpyxl",), check=True)
+    assert loaded == []
 
 
 # ---------------------------------------------------------------------------

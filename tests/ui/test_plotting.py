@@ -1,14 +1,13 @@
 """Tests of trackcalc.ui.plotting: the plotted data are the sweep's, in display units."""
 
 import io
-import subprocess
-import sys
 
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 from hypothesis import given, reject, settings
 from hypothesis import strategies as st
+from isolation import loaded_modules  # tests/isolation.py
 
 import trackcalc
 from trackcalc.equations.soil import (
@@ -55,10 +54,9 @@ def _integrals(x, p):
 
 
 def test_import_trackcalc_loads_no_plotting_library():
-    code = ("import sys, trackcalc; "
-            "print(sorted(m for m in ('matplotlib', 'ipywidgets', 'IPython') if m in sys.modules))")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "[]"
+    loaded, _ = loaded_modules("import trackcalc", ("matplotlib", "ipywidgets", "IPython"),
+                               check=True)
+    assert loaded == []
 
 
 def test_performance_lines_are_the_sweep_in_display_units(df):

@@ -11,11 +11,10 @@ and the Coulomb-line plot draw those laws themselves.
 from __future__ import annotations
 
 import ast
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+from isolation import loaded_modules  # tests/isolation.py
 
 ROOT = Path(__file__).resolve().parents[2]
 UI = ROOT / "trackcalc" / "ui"
@@ -90,8 +89,6 @@ def test_the_check_lets_the_soil_laws_and_the_models_through(source):
 def test_the_plots_load_no_widget_library():
     """The plots share the redraw helpers of trackcalc.ui.canvas, which loads ipywidgets only
     for a live figure: the command line's plots need matplotlib alone."""
-    code = ("import sys, trackcalc.ui.plotting; "
-            "print(sorted(m for m in ('ipywidgets', 'IPython', 'ipympl') if m in sys.modules))")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True, cwd=ROOT)
-    assert out.stdout.strip() == "[]"
+    loaded, _ = loaded_modules("import trackcalc.ui.plotting",
+                               ("ipywidgets", "IPython", "ipympl"), cwd=ROOT, check=True)
+    assert loaded == []
