@@ -38,6 +38,13 @@ def case():
     return trackcalc.default_case()
 
 
+@pytest.fixture(scope="module")
+def module_case():
+    """The built-in default case, made once for all the tests of a module (a Case is frozen:
+    ``Case.replace`` gives a new one, so no test can change it for the next)."""
+    return trackcalc.default_case()
+
+
 @pytest.fixture
 def case_file(tmp_path):
     """Write a case file from the default text with some lines replaced."""

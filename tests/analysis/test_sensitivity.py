@@ -42,11 +42,6 @@ def with_uncertainty(case, sds, correlation=None):
         names, tuple(float(v) for v in sds.values()), tuple(map(tuple, rho.tolist()))))
 
 
-@pytest.fixture(scope="module")
-def case():
-    return trackcalc.default_case()
-
-
 def thrust_coefficients(case, slip):
     """dF_t/dc_a [N/Pa] and dF_t/ddelta [N/deg] of the closed form, and g(lambda)."""
     length, k = case.track.contact_length, case.soil.K
@@ -65,10 +60,10 @@ def direct(case, name, value, slip, result):
 
 # --- one at a time ---------------------------------------------------------------------------
 
-def test_oat_swings_equal_direct_evaluations_exactly(case):
+def test_oat_swings_equal_direct_evaluations_exactly(module_case):
     """To round-off (1e-13 relative): batch_sweep solves the flat models vectorised over
     the sets, whose node sums are contractions, so the last bit may differ from sweep's."""
-    c = with_uncertainty(case, {"soil.c_a": 150.0, "soil.K": 0.004, "soil.delta": 0.5})
+    c = with_uncertainty(module_case, {"soil.c_a": 150.0, "soil.K": 0.004, "soil.delta": 0.5})
     slips = [0.1, 0.3]
     oat = one_at_a_time(c, "uniform", slips)
     assert len(oat.table) == 6
@@ -84,25 +79,25 @@ def test_oat_swings_equal_direct_evaluations_exactly(case):
         assert r.source == "case sd"
 
 
-def test_oat_sorted_by_swing_per_slip(case):
-    oat = one_at_a_time(case, "uniform", [0.1, 0.4])
+def test_oat_sorted_by_swing_per_slip(module_case):
+    oat = one_at_a_time(module_case, "uniform", [0.1, 0.4])
     for s in (0.1, 0.4):
         swings = oat.table[oat.table["slip"] == s]["swing"].to_numpy()
         assert np.all(np.diff(swings) <= 0)
     assert oat.table["slip"].tolist() == sorted(oat.table["slip"])
 
 
-def test_oat_linear_swing_is_closed_form(case):
+def test_oat_linear_swing_is_closed_form(module_case):
     sd = 150.0
-    c = with_uncertainty(case, {"soil.c_a": sd})
+    c = with_uncertainty(module_case, {"soil.c_a": sd})
     a_ca, _, _ = thrust_coefficients(c, SLIP)
     oat = one_at_a_time(c, "uniform", SLIP, result="tractive_effort_N")
     # F_t is linear in c_a: the swing is 2 a sd to round-off
     assert oat.table["swing"].iloc[0] == pytest.approx(2 * a_ca * sd, rel=1e-12)
 
 
-def test_oat_unused_key_has_zero_swing(case):
-    oat = one_at_a_time(case, "uniform", SLIP, names=["K", "internal_loss"],
+def test_oat_unused_key_has_zero_swing(module_case):
+    oat = one_at_a_time(module_case, "uniform", SLIP, names=["K", "internal_loss"],
                         result="tractive_effort_N")
     row = oat.table.set_index("name").loc["track.internal_loss"]
     # the loss does not enter the tractive effort: both ends are the same computation on the
@@ -111,17 +106,17 @@ def test_oat_unused_key_has_zero_swing(case):
     assert oat.table["name"].iloc[0] == "soil.K"
 
 
-def test_oat_ten_percent_without_sd(case):
-    oat = one_at_a_time(case, "uniform", SLIP, names="c_a")
+def test_oat_ten_percent_without_sd(module_case):
+    oat = one_at_a_time(module_case, "uniform", SLIP, names="c_a")
     r = oat.table.iloc[0]
     assert r["source"] == "10 % of value"
-    assert r["low_value"] == pytest.approx(case.soil.c_a * (1 - DEFAULT_STEP), rel=1e-15)
-    assert r["high_value"] == pytest.approx(case.soil.c_a * (1 + DEFAULT_STEP), rel=1e-15)
+    assert r["low_value"] == pytest.approx(module_case.soil.c_a * (1 - DEFAULT_STEP), rel=1e-15)
+    assert r["high_value"] == pytest.approx(module_case.soil.c_a * (1 + DEFAULT_STEP), rel=1e-15)
 
 
-def test_oat_step_stops_at_the_range_edge_and_says_so(case):
+def test_oat_step_stops_at_the_range_edge_and_says_so(module_case):
     # K has the open range (0, inf): -1 sd = -5 mm stops just inside 0; internal_loss [0, 1)
-    c = with_uncertainty(case, {"soil.K": 0.030, "track.internal_loss": 0.05})
+    c = with_uncertainty(module_case, {"soil.K": 0.030, "track.internal_loss": 0.05})
     oat = one_at_a_time(c, "uniform", SLIP)
     t = oat.table.set_index("name")
     assert t.loc["soil.K", "low_edge"] and not t.loc["soil.K", "high_edge"]
@@ -132,26 +127,27 @@ def test_oat_step_stops_at_the_range_edge_and_says_so(case):
     assert "at the range's edge" in oat.summary()
 
 
-def test_oat_summary_in_display_units(case):
-    text = one_at_a_time(case, "uniform", 0.2, names="K").summary()
+def test_oat_summary_in_display_units(module_case):
+    text = one_at_a_time(module_case, "uniform", 0.2, names="K").summary()
     assert "results in kN" in text and "mm" in text and "15.12 kN" in text
 
 
 # --- inputs ----------------------------------------------------------------------------------
 
-def test_inputs_mix_case_sd_and_ten_percent(case):
-    c = with_uncertainty(case, {"soil.K": 0.002})
+def test_inputs_mix_case_sd_and_ten_percent(module_case):
+    c = with_uncertainty(module_case, {"soil.K": 0.002})
     ins = sensitivity_inputs(c, ["soil.K", "c_a"])
     assert [(i.name, i.source) for i in ins] == [("soil.K", "case sd"),
                                                 ("soil.c_a", "10 % of value")]
     assert ins[0].step == ins[0].sd == 0.002
-    assert ins[1].sd == pytest.approx(DEFAULT_STEP * case.soil.c_a / INTERVAL_Z, rel=1e-15)
+    assert ins[1].sd == pytest.approx(DEFAULT_STEP * module_case.soil.c_a / INTERVAL_Z, rel=1e-15)
 
 
-def test_inputs_default_to_the_soil_keys(case):
-    names = [i.name for i in sensitivity_inputs(case)]
+def test_inputs_default_to_the_soil_keys(module_case):
+    names = [i.name for i in sensitivity_inputs(module_case)]
     assert names == ["soil.c_a", "soil.delta", "soil.K", "soil.n", "soil.k_c", "soil.k_phi"]
-    soil_law = dataclasses.replace(case, track=dataclasses.replace(case.track, shear="soil"))
+    soil_law = dataclasses.replace(module_case,
+                                   track=dataclasses.replace(module_case.track, shear="soil"))
     assert [i.name for i in sensitivity_inputs(soil_law)][:2] == ["soil.c", "soil.phi"]
 
 
@@ -161,26 +157,26 @@ def test_inputs_default_to_the_soil_keys(case):
     ("tracks", "not a number"),
     ("nonsense", "not a case key"),
 ])
-def test_inputs_refused(case, names, match):
-    case = case.replace(track__internal_loss=0.0)
+def test_inputs_refused(module_case, names, match):
+    case = module_case.replace(track__internal_loss=0.0)
     with pytest.raises(InputError, match=match):
         sensitivity_inputs(case, names)
 
 
-def test_unknown_model_and_result(case):
+def test_unknown_model_and_result(module_case):
     with pytest.raises(InputError, match="unknown model"):
-        one_at_a_time(case, "tank", 0.2)
+        one_at_a_time(module_case, "tank", 0.2)
     with pytest.raises(InputError, match="unknown result"):
-        sobol_indices(case, "uniform", 0.2, result="speed", n=8)
+        sobol_indices(module_case, "uniform", 0.2, result="speed", n=8)
 
 
 # --- Sobol indices ---------------------------------------------------------------------------
 
 @pytest.fixture(scope="module")
-def linear(case):
+def linear(module_case):
     """c_a and delta with small sds: F_t nearly linear, shares known in closed form."""
     sds = {"soil.c_a": 150.0, "soil.delta": 0.3}
-    c = with_uncertainty(case, sds)
+    c = with_uncertainty(module_case, sds)
     a_ca, a_delta, _ = thrust_coefficients(c, SLIP)
     v = np.array([a_ca * sds["soil.c_a"], a_delta * sds["soil.delta"]]) ** 2
     return c, v / v.sum(), sobol_indices(c, "uniform", SLIP, result="tractive_effort_N",
@@ -212,8 +208,8 @@ def test_sobol_mean_and_sd_of_the_result(linear):
     assert s.mean[0] == pytest.approx(base, rel=1e-3)
 
 
-def test_sobol_unused_key_is_zero(case):
-    c = with_uncertainty(case, {"soil.K": 0.003, "track.internal_loss": 0.01})
+def test_sobol_unused_key_is_zero(module_case):
+    c = with_uncertainty(module_case, {"soil.K": 0.003, "track.internal_loss": 0.01})
     s = sobol_indices(c, "uniform", SLIP, result="tractive_effort_N", n=64)
     t = s.table.set_index("name")
     for col in ("S1", "ST", "ST_lo", "ST_hi"):  # differences of identical results: exact 0
@@ -223,20 +219,20 @@ def test_sobol_unused_key_is_zero(case):
     assert t.loc["soil.K", "S1_lo"] <= 1.0 <= t.loc["soil.K", "S1_hi"]
 
 
-def test_sobol_is_reproducible(case):
-    a = sobol_indices(case, "uniform", 0.2, names="K, c_a, delta", n=64, seed=5)
-    b = sobol_indices(case, "uniform", 0.2, names="K, c_a, delta", n=64, seed=5)
-    c = sobol_indices(case, "uniform", 0.2, names="K, c_a, delta", n=64, seed=6)
+def test_sobol_is_reproducible(module_case):
+    a = sobol_indices(module_case, "uniform", 0.2, names="K, c_a, delta", n=64, seed=5)
+    b = sobol_indices(module_case, "uniform", 0.2, names="K, c_a, delta", n=64, seed=5)
+    c = sobol_indices(module_case, "uniform", 0.2, names="K, c_a, delta", n=64, seed=6)
     # the same seed, the same code on the same points in one process: bit-identical
     for name in ("first_order", "total_order", "first_interval", "total_interval"):
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
     assert not np.array_equal(a.first_order, c.first_order)
 
 
-def test_sobol_executor_gives_the_serial_result(case):
-    serial = sobol_indices(case, "uniform", [0.1, 0.3], names="K, c_a", n=32)
+def test_sobol_executor_gives_the_serial_result(module_case):
+    serial = sobol_indices(module_case, "uniform", [0.1, 0.3], names="K, c_a", n=32)
     with concurrent.futures.ThreadPoolExecutor(2) as pool:
-        pooled = sobol_indices(case, "uniform", [0.1, 0.3], names="K, c_a", n=32,
+        pooled = sobol_indices(module_case, "uniform", [0.1, 0.3], names="K, c_a", n=32,
                                executor=pool)
     # batch_sweep solves the same blocks of sets whatever the executor (models/batch.py):
     # the same code on the same arrays, bit-identical by construction
@@ -244,8 +240,8 @@ def test_sobol_executor_gives_the_serial_result(case):
     assert serial.first_order.shape == (2, 2)
 
 
-def test_sobol_correlations_are_ignored_with_a_warning(case):
-    c = with_uncertainty(case, {"soil.c_a": 150.0, "soil.delta": 0.5},
+def test_sobol_correlations_are_ignored_with_a_warning(module_case):
+    c = with_uncertainty(module_case, {"soil.c_a": 150.0, "soil.delta": 0.5},
                          [[1.0, -0.9], [-0.9, 1.0]])
     with pytest.warns(SensitivityWarning, match="assume independent inputs"):
         s = sobol_indices(c, "uniform", SLIP, n=32)
@@ -257,22 +253,23 @@ def test_sobol_correlations_are_ignored_with_a_warning(case):
         sobol_indices(c, "uniform", SLIP, names="c_a", n=8)
 
 
-def test_sobol_truncation_is_stated(case):
-    c = with_uncertainty(case, {"soil.K": 0.02})  # 25 mm +- 20 mm: 11 % of the normal below 0
+def test_sobol_truncation_is_stated(module_case):
+    # 25 mm +- 20 mm: 11 % of the normal below 0
+    c = with_uncertainty(module_case, {"soil.K": 0.02})
     s = sobol_indices(c, "uniform", SLIP, n=16)
     assert any("soil.K: the valid range (0, inf) cuts 10.6 % of its normal off" in n
                for n in s.notes)
 
 
 @pytest.mark.parametrize("n", [0, 1, 100, 3.0, True])
-def test_sobol_needs_a_power_of_two(case, n):
+def test_sobol_needs_a_power_of_two(module_case, n):
     with pytest.raises(InputError, match="power of 2"):
-        sobol_indices(case, "uniform", SLIP, n=n)
+        sobol_indices(module_case, "uniform", SLIP, n=n)
 
 
-def test_sobol_failed_sets_are_an_error(case):
+def test_sobol_failed_sets_are_an_error(module_case):
     # a weight the soil cannot carry for part of the samples: named, not NaN passed on
-    heavy = case.replace(vehicle__weight=4.0e5)
+    heavy = module_case.replace(vehicle__weight=4.0e5)
     with pytest.raises(InputError, match="refused"):
         sobol_indices(with_uncertainty(heavy, {"soil.k_phi": 1.0e6}), "trapezoidal", SLIP,
                       n=8)

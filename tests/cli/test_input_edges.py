@@ -12,42 +12,38 @@ from trackcalc.models.case import MAX_SLIPS, make_run
 MODELS = ["uniform", "trapezoidal", "rigid", "flexible"]
 
 
-@pytest.fixture(scope="module")
-def case():
-    return trackcalc.default_case()
-
-
 @pytest.mark.parametrize("model", MODELS)
-def test_an_empty_slip_array_is_refused_by_every_model(case, model):
+def test_an_empty_slip_array_is_refused_by_every_model(module_case, model):
     with pytest.raises(InputError, match=r"^slip = \[\] has no slip"):
-        trackcalc.sweep(case, model, [])
+        trackcalc.sweep(module_case, model, [])
     with pytest.raises(InputError, match=r"^slip = \[\] has no slip"):
-        trackcalc.MODELS[model](case, [])
+        trackcalc.MODELS[model](module_case, [])
 
 
 @pytest.mark.parametrize("model", [[], (), "", 3, ["uniform", 3], [["uniform"]]])
-def test_no_model_or_a_model_that_is_not_a_name(case, model):
+def test_no_model_or_a_model_that_is_not_a_name(module_case, model):
     with pytest.raises(InputError, match="model"):
-        trackcalc.sweep(case, model, [0.1])
+        trackcalc.sweep(module_case, model, [0.1])
 
 
 @pytest.mark.parametrize("slip", ["fast", [0.1 + 1j], {"a": 1}, [[0.1], [0.2, 0.3]]])
-def test_a_slip_that_is_not_numbers(case, slip):
+def test_a_slip_that_is_not_numbers(module_case, slip):
     with pytest.raises(InputError, match=r"^slip = .* is not a number"):
-        trackcalc.sweep(case, "uniform", slip)
+        trackcalc.sweep(module_case, "uniform", slip)
     with pytest.raises(InputError, match=r"^slip = "):
-        trackcalc.contact_profile(case, "uniform", slip)
+        trackcalc.contact_profile(module_case, "uniform", slip)
 
 
-def test_a_contact_profile_is_at_one_slip(case):
+def test_a_contact_profile_is_at_one_slip(module_case):
     with pytest.raises(InputError, match="slip has 2 values: a contact profile is at one slip"):
-        trackcalc.contact_profile(case, "uniform", [0.1, 0.2])
-    assert len(trackcalc.contact_profile(case, "uniform", [0.2])) > 10  # one value is one slip
+        trackcalc.contact_profile(module_case, "uniform", [0.1, 0.2])
+    # one value is one slip
+    assert len(trackcalc.contact_profile(module_case, "uniform", [0.2])) > 10
 
 
-def test_numpy_numbers_are_numbers(case):
-    c = case.replace(vehicle__tracks=np.int64(4), vehicle__weight=np.float32(3e4),
-                     soil__K=np.int64(1))
+def test_numpy_numbers_are_numbers(module_case):
+    c = module_case.replace(vehicle__tracks=np.int64(4), vehicle__weight=np.float32(3e4),
+                            soil__K=np.int64(1))
     assert (c.vehicle.tracks, c.vehicle.weight, c.soil.K) == (4, 30000.0, 1.0)
     assert type(c.vehicle.tracks) is int
 
@@ -57,9 +53,9 @@ def test_numpy_numbers_are_numbers(case):
     ({"vehicle__tracks": 2**64}, "[vehicle] tracks = 18446744... (20 digits) is too large"),
     ({"vehicle__weight": 10**310}, "[vehicle] weight = 10000000... (311 digits) is too large"),
 ])
-def test_huge_integers_are_refused_by_name(case, changes, words):
+def test_huge_integers_are_refused_by_name(module_case, changes, words):
     with pytest.raises(InputError) as info:
-        case.replace(**changes)
+        module_case.replace(**changes)
     assert str(info.value).startswith(words)
     assert len(str(info.value)) < 200  # the digits are not repeated
 
@@ -88,9 +84,9 @@ def test_slip_count_on_the_command_line(capsys):
     assert err.count("\n") == 1 and "more slips than a sweep takes" in err
 
 
-def test_a_huge_drive_friction_means_no_drive_limit(case):
+def test_a_huge_drive_friction_means_no_drive_limit(module_case):
     # e^(mu theta) overflows for mu = 400: the drive holds any thrust, without a warning
-    df = trackcalc.sweep(case.replace(track__drive_friction=400.0), "uniform", [0.0, 0.5])
+    df = trackcalc.sweep(module_case.replace(track__drive_friction=400.0), "uniform", [0.0, 0.5])
     assert not df["drive_limited"].any()
     assert np.isfinite(df["drawbar_pull_N"]).all()
 
@@ -283,8 +279,8 @@ def test_slip_option_takes_plain_numbers(capsys, text):
     assert err.count("\n") == 1 and "--slip" in err
 
 
-def test_a_millimetre_contact_is_refused_not_sunk_70_m(case):
-    tiny = case.replace(track__contact_length=0.001, vehicle__cg_ahead=0.0)
+def test_a_millimetre_contact_is_refused_not_sunk_70_m(module_case):
+    tiny = module_case.replace(track__contact_length=0.001, vehicle__cg_ahead=0.0)
     for model in MODELS:
         with pytest.raises(InputError, match="the soil is too soft for the load"):
             trackcalc.sweep(tiny, model, [0.2])

@@ -26,22 +26,18 @@ from trackcalc.models.validity import (
 MODELS = ["uniform", "trapezoidal", "rigid", "flexible"]
 
 
-@pytest.fixture(scope="module")
-def base():
-    return trackcalc.default_case()
-
-
-def test_static_sinkage_is_bekker_under_the_mean_pressure(base):
-    s, tr = base.soil, base.track
-    p = base.track_load / (tr.width * tr.contact_length)
+def test_static_sinkage_is_bekker_under_the_mean_pressure(module_case):
+    s, tr = module_case.soil, module_case.track
+    p = module_case.track_load / (tr.width * tr.contact_length)
     expected = (p / (s.k_c / tr.width + s.k_phi)) ** (1.0 / s.n)  # eq. 2.1 inverted
-    assert static_sinkage(base) == pytest.approx(expected, rel=1e-14)
-    assert check_load_bearing(base) == static_sinkage(base)  # it returns that call's value
+    assert static_sinkage(module_case) == pytest.approx(expected, rel=1e-14)
+    # check_load_bearing returns that call's value
+    assert check_load_bearing(module_case) == static_sinkage(module_case)
 
 
 @pytest.mark.parametrize("model", MODELS)
-def test_kN_numbers_taken_as_N_are_refused_with_a_hint(base, model):
-    soft = base.replace(soil__k_c=5.27, soil__k_phi=1515.04)  # Wong's table values, bare
+def test_kN_numbers_taken_as_N_are_refused_with_a_hint(module_case, model):
+    soft = module_case.replace(soil__k_c=5.27, soil__k_phi=1515.04)  # Wong's table values, bare
     with pytest.raises(InputError) as info:
         trackcalc.sweep(soft, model, [0.0, 0.2])
     msg = str(info.value)
@@ -61,8 +57,8 @@ def test_kN_numbers_taken_as_N_are_refused_with_a_hint(base, model):
     ({"vehicle__weight": 5e-324}, "the load does not sink the track"),
     ({"vehicle__tracks": 10**12}, "tracks = 1000000000000"),
 ])
-def test_absurd_loads_end_in_one_named_error(base, model, changes, words):
-    case = base.replace(**changes)
+def test_absurd_loads_end_in_one_named_error(module_case, model, changes, words):
+    case = module_case.replace(**changes)
     with pytest.raises(InputError, match="weight = .* N on tracks") as info:
         trackcalc.sweep(case, model, [0.0, 0.2, 0.6])
     assert words in str(info.value)
@@ -72,27 +68,28 @@ def test_absurd_loads_end_in_one_named_error(base, model, changes, words):
         trackcalc.contact_profile(case, model, 0.1)
 
 
-def test_just_above_the_smallest_sinkage_computes(base):
+def test_just_above_the_smallest_sinkage_computes(module_case):
     # the weight whose static sinkage is 1.01 um: every model gives finite results
-    s, tr = base.soil, base.track
+    s, tr = module_case.soil, module_case.track
     k = s.k_c / tr.width + s.k_phi
     p = k * (1.01 * MIN_SINKAGE) ** s.n
-    case = base.replace(vehicle__weight=p * tr.width * tr.contact_length * base.vehicle.tracks)
+    weight = p * tr.width * tr.contact_length * module_case.vehicle.tracks
+    case = module_case.replace(vehicle__weight=weight)
     assert static_sinkage(case) == pytest.approx(1.01 * MIN_SINKAGE, rel=1e-12)
     for model in MODELS:
         df = trackcalc.sweep(case, model, [0.0, 0.2, 0.6])
         assert np.isfinite(df.select_dtypes("number").to_numpy(dtype=float)).all(), model
 
 
-def test_overflowing_modulus_is_refused_when_the_case_is_made(base):
+def test_overflowing_modulus_is_refused_when_the_case_is_made(module_case):
     with pytest.raises(InputError, match=r"k_c/width \+ k_phi = inf .* not a finite number"):
-        base.replace(soil__k_c=1e308)
+        module_case.replace(soil__k_c=1e308)
 
 
-def test_weight_transfer_that_sinks_the_rear_too_deep_names_the_slip(base):
+def test_weight_transfer_that_sinks_the_rear_too_deep_names_the_slip(module_case):
     # static sinkage 0.25 m under 0.3 m wheels: the level track is possible, but the
     # tilt under a high hitch puts the rear 0.38 m deep at 30 % slip
-    case = base.replace(soil__k_phi=39600.0, vehicle__drawbar_height=0.6)
+    case = module_case.replace(soil__k_phi=39600.0, vehicle__drawbar_height=0.6)
     assert 0.2 < static_sinkage(case) < case.track.wheel_radius
     with pytest.raises(SolverError, match=r"rigid model: at slip = 0\.3 the track would sink "
                        r"0\.38\d+ m, deeper than the wheel radius 0\.3 m"):
@@ -100,19 +97,20 @@ def test_weight_transfer_that_sinks_the_rear_too_deep_names_the_slip(base):
     assert trackcalc.sweep(case, "uniform", [0.3])["max_sinkage_m"].iloc[0] < 0.3
 
 
-def test_check_sinkage_passes_states_inside_the_wheels(base):
-    check_sinkage(base, "uniform", [0.0, 0.5], [0.01, 0.299])
+def test_check_sinkage_passes_states_inside_the_wheels(module_case):
+    check_sinkage(module_case, "uniform", [0.0, 0.5], [0.01, 0.299])
     with pytest.raises(SolverError, match="at slip = 0.5 .* would sink nan m"):
-        check_sinkage(base, "uniform", [0.0, 0.5], [0.01, np.nan])
+        check_sinkage(module_case, "uniform", [0.0, 0.5], [0.01, np.nan])
 
 
 @settings(max_examples=25, deadline=None)
 @given(k_phi=st.floats(1e2, 1e8), k_c=st.floats(-1e3, 1e5), n=st.floats(0.2, 1.5),
        weight=st.floats(1e1, 1e7), model=st.sampled_from(MODELS))
-def test_any_soil_and_load_gives_an_error_or_a_possible_track(base, k_phi, k_c, n, weight,
-                                                             model):
+def test_any_soil_and_load_gives_an_error_or_a_possible_track(module_case, k_phi, k_c, n, weight,
+                                                              model):
     try:
-        case = base.replace(soil__k_phi=k_phi, soil__k_c=k_c, soil__n=n, vehicle__weight=weight)
+        case = module_case.replace(soil__k_phi=k_phi, soil__k_c=k_c, soil__n=n,
+                                   vehicle__weight=weight)
         df = trackcalc.sweep(case, model, [0.0, 0.1, 0.5])
     except TrackcalcError as exc:
         assert "\n" not in str(exc)
