@@ -24,6 +24,12 @@ from hypothesis import settings  # noqa: E402
 
 import trackcalc  # noqa: E402
 
+#: The conftest.py files are fixtures, not doctest modules.  pytest loads each folder's
+#: conftest.py as a plugin under the name "conftest" (the folders are not packages);
+#: ``--doctest-modules`` (addopts) would import each one again as a test file by that name
+#: and find the last one loaded instead ("import file mismatch").  They hold no doctests.
+collect_ignore_glob = ["conftest.py", "*/conftest.py"]
+
 # CI draws the same hypothesis examples on every run (a failure there is the
 # code's, reproducible, not a lucky draw); elsewhere each run draws new ones
 # and keeps what fails in .hypothesis/ to try first next time.
