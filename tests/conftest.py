@@ -1,13 +1,34 @@
-"""Shared fixtures."""
+"""What every test group shares: the tests folder on sys.path, the Agg backend, the
+hypothesis profile and the case fixtures.
+
+The tests sit in one folder per layer (tests/README.md); the helper modules they import by
+name (``closed_forms``, ``excel_helpers``, ``app_process``) stay in this folder, which is
+put on ``sys.path`` here, once, for every group.
+"""
 
 import os
+import sys
+from pathlib import Path
 
 os.environ.setdefault("MPLBACKEND", "Agg")
+
+#: This folder, where the helper modules are.  pytest's default import mode ("prepend")
+#: puts it first on sys.path already when it imports this file; the line below makes that
+#: independent of the import mode (``--import-mode=importlib`` adds nothing).
+TESTS = str(Path(__file__).resolve().parent)
+if TESTS not in sys.path:
+    sys.path.insert(0, TESTS)
 
 import pytest  # noqa: E402
 from hypothesis import settings  # noqa: E402
 
 import trackcalc  # noqa: E402
+
+#: The conftest.py files are fixtures, not doctest modules.  pytest loads each folder's
+#: conftest.py as a plugin under the name "conftest" (the folders are not packages);
+#: ``--doctest-modules`` (addopts) would import each one again as a test file by that name
+#: and find the last one loaded instead ("import file mismatch").  They hold no doctests.
+collect_ignore_glob = ["conftest.py", "*/conftest.py"]
 
 # CI draws the same hypothesis examples on every run (a failure there is the
 # code's, reproducible, not a lucky draw); elsewhere each run draws new ones
@@ -20,6 +41,13 @@ if os.environ.get("CI"):
 @pytest.fixture
 def case():
     """The built-in default case."""
+    return trackcalc.default_case()
+
+
+@pytest.fixture(scope="module")
+def module_case():
+    """The built-in default case, made once for all the tests of a module (a Case is frozen:
+    ``Case.replace`` gives a new one, so no test can change it for the next)."""
     return trackcalc.default_case()
 
 
