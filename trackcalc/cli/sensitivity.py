@@ -37,7 +37,13 @@ _SENSITIVITY_SUFFIXES = (".csv", ".xlsx", ".png", ".pdf", ".svg")
 
 
 def _parse_one_slip(text: str) -> float:
-    slip = parse_slip(text)
+    try:
+        slip = parse_slip(text)
+    except CaseFileError as exc:
+        if "is not a slip" not in str(exc):  # a decimal comma that reads two ways: as it says
+            raise
+        raise CaseFileError(f"--slip {text!r} must be one slip, a number in [0, 1] or a "
+                            "percentage, e.g. 0.2 or 20%") from None
     if not 0.0 <= slip <= 1.0:
         raise CaseFileError(f"--slip {text} is outside the valid range [0, 1]")
     return slip
