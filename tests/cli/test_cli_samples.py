@@ -132,7 +132,10 @@ def test_samples_on_a_dask_cluster_equal_the_serial_run(case_file, tmp_path, cap
 
     a, b = tmp_path / "a.csv", tmp_path / "b.csv"
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                      dashboard_address=None) as cluster:
+                      dashboard_address=None,
+                      # its HTTP server on a free port: the default 8787 may be taken (another
+                      # run on the machine), and distributed then warns, an error here
+                      scheduler_kwargs={"dashboard_address": "127.0.0.1:0"}) as cluster:
         code = cli.main(["run", str(case_file), "--model", "uniform", "--slip", "0:0.4:5",
                          "--samples", "150", "-o", str(b), "--scheduler",
                          cluster.scheduler_address])

@@ -174,7 +174,11 @@ def test_dask_cluster_gives_the_serial_results_bit_for_bit():
     serial = batch_sweep(case, "trapezoidal", NAMES, values, SLIP)
     serial_rigid = batch_sweep(case, "rigid", NAMES[:1], [[0.02], [0.03]], SLIP[:3])
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                      dashboard_address=None) as cluster, Client(cluster) as client:
+                      dashboard_address=None,
+                      # its HTTP server on a free port: the default 8787 may be taken (another
+                      # run on the machine), and distributed then warns, an error here
+                      scheduler_kwargs={"dashboard_address": "127.0.0.1:0"}) as cluster, \
+            Client(cluster) as client:
         executor = client.get_executor()
         assert_identical(batch_sweep(case, "trapezoidal", NAMES, values, SLIP,
                                      executor=executor), serial)
