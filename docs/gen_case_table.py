@@ -115,7 +115,7 @@ HEADER = ["key", "symbol", "unit (bare number)", "valid range", "default", "desc
 
 
 def _parameter_table(table: str) -> list[str]:
-    lines = [f"#### `[{table}]`", "", _row(HEADER), _row(["---"] * len(HEADER))]
+    lines = [f"### `[{table}]`", "", _row(HEADER), _row(["---"] * len(HEADER))]
     for p in PARAMETERS:
         if p.table != table:
             continue
@@ -128,7 +128,7 @@ def _run_table() -> list[str]:
     defaults = {f.name: f.default for f in dataclasses.fields(Run)}
     names = ", ".join(f'`"{m}"`' for m in MODEL_NAMES)
     models = ", ".join(f'"{m}"' for m in defaults["models"])
-    lines = ["#### `[run]` (optional table)", "", _row(HEADER), _row(["---"] * len(HEADER))]
+    lines = ["### `[run]` (optional table)", "", _row(HEADER), _row(["---"] * len(HEADER))]
     lines.append(_row([
         "`models`", "", "text", f"non-empty list of {names}", f"`[{models}]`",
         "models to compute; a comma-separated string is also accepted"]))

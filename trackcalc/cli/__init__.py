@@ -77,6 +77,7 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The ``trackcalc`` argument parser: every sub-command with its options and help."""
     parser = _Parser(
         prog="trackcalc",
         description="Tractive performance of a rubber track on soft soil (thesis chapter IV).",

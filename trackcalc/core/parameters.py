@@ -171,6 +171,7 @@ class Parameter:
         return value * self.scale
 
     def range_text(self) -> str:
+        """The valid range as the case-file table shows it: ``[0, inf)``, ``a | b``, ``any``."""
         if self.choices:
             return " | ".join(self.choices)
         if self.lo is None and self.hi is None:
@@ -233,7 +234,7 @@ class Parameter:
         return val
 
     def convert(self, value, label: str, n: float | None = None):
-        """A value as a case file or :meth:`Case.replace` gives it, checked and in SI.
+        """A value as a case file or ``Case.replace`` gives it, checked and in SI.
 
         Parameters
         ----------
@@ -348,6 +349,7 @@ _TRANSFER = "section 4.4.1 (weight transfer)"
 #   (3.14, pi radians taken as degrees, is caught).
 _SOIL_STRESS = (50.0, 2e5)
 _SOIL_ANGLE = (2.0, 60.0)
+#: The registry: every key of the [soil], [vehicle] and [track] tables, in order.
 PARAMETERS: tuple[Parameter, ...] = (
     _P("soil", "name", "", "str", "name of the soil", "", label="soil name",
        source="case file", **_TEXT),

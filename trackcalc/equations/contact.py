@@ -203,8 +203,8 @@ def integrate_contact_stresses(arc_length, horizontal_distance, slope, weights, 
         track width b [m]
     pressure_weights : array_like, optional
         weights for the terms proportional to the pressure, where the
-        pressure is singular at an end of contact (:func:`graded_rule`);
-        default ``weights`` [m]
+        pressure is singular at an end of contact
+        (:func:`~trackcalc.equations.quadrature.graded_rule`); default ``weights`` [m]
     contract : bool, default False
         on a level contact (``slope`` 0), sum over the nodes by contractions
         (``numpy.einsum``) without forming the node-by-node products: much
@@ -392,6 +392,11 @@ def uniform_thrust(slip, load, contact_length, width, c_a, delta, K):
     digits to cancellation; the truncation is below 1e-14 of it), 0 at zero
     slip.  The Uniform sheet of the calculation workbook computes the same
     (:func:`trackcalc.reports.workbook.formulas.xl_shear_factor`).
+
+    References
+    ----------
+    .. [4] Wong, J. Y. (2008). *Theory of Ground Vehicles*, 4th ed. Wiley,
+       chapter 2: the thrust of a uniformly loaded track in closed form.
 
     Examples
     --------

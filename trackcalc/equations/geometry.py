@@ -10,7 +10,7 @@ Notes
 Range of validity: rigid wheels (the chapter: the driving and tension wheels
 are inflated hard enough to behave as rigid) and a span CDEF that is one
 circular arc tangent to both wheels [1]_.  The functions need a sinkage
-0 <= z < r (eq. 4.13), |z_r - z_f| <= L with L the distance between the
+0 <= z < r (eq. 4.13), ``|z_r - z_f| <= L`` with L the distance between the
 wheel centres (eq. 4.17), and a positive chord X between the wheels
 (eq. 4.15): closer wheels leave no room for the arc.  A negative rear entry
 angle (eq. 4.18) has no geometry; the profile builder rejects it.  The

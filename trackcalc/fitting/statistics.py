@@ -167,7 +167,7 @@ class FitResult:
         *x : array_like
             the independent variables in the order the fit function takes
             them (e.g. ``sinkage`` for a plate, ``sinkage, width`` for
-            :func:`fit_bekker`), SI units
+            :func:`~trackcalc.fitting.sinkage.fit_bekker`), SI units
 
         Returns
         -------

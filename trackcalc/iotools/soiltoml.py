@@ -481,7 +481,7 @@ def traction_fit_toml(traction_fit, records_file=None, header=()) -> str:
 def traction_case_toml(traction_fit, records_file=None, header=()) -> str:
     """A whole case file: the starting case with the calibrated values put in.
 
-    Every key of the calibrated case (:attr:`TractionFit.case`), in SI
+    Every key of the calibrated case (:attr:`~trackcalc.analysis.calibrate.TractionFit.case`), in SI
     (angles in degrees) with all digits, so that
     :func:`trackcalc.load_case` reads back the same case; the calibrated
     keys as :func:`traction_fit_toml` writes them (``{ value, sd }``, unit

@@ -57,7 +57,7 @@ INPUT_NAMES.update({key: "in_" + key.split(".", 1)[1] for key, *_ in RUN_ROWS})
 
 #: Headers of the Uncertainty sheet's two tables: each key's sd, then the correlations.
 SD_HEADERS = ("key", "sd", "unit")
-CORRELATION_HEADERS = ("pair", "correlation")
+CORRELATION_HEADERS = ("pair", "correlation")  #: the Uncertainty sheet's correlation table
 
 
 def check_node_slip(node_slip):

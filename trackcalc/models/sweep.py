@@ -65,8 +65,8 @@ def sweep(case: Case, model="uniform", slip=None, sinkage=None) -> pd.DataFrame:
     Returns
     -------
     pandas.DataFrame
-        the columns of :data:`RESULT_COLUMNS` (vehicle totals, SI: forces in
-        N, ratios as fractions) followed by the model diagnostics of
+        the columns of :data:`~trackcalc.models.results.RESULT_COLUMNS` (vehicle totals, SI:
+        forces in N, ratios as fractions) followed by the model diagnostics of
         :data:`DIAGNOSTIC_COLUMNS`: forces summed over the tracks
         (``soil_thrust_N``, ``vertical_force_N``, ``vertical_residual_N``,
         ``weight_transfer_residual_N``), the rest per track or per wheel

@@ -133,10 +133,10 @@ def series(ws, col_y, col_x, first, last, title, colour, dash):
 CHART_SIZE = (9.0, 16.0)
 
 
-CHART_COLS = 10  # columns of the default width per chart (16.9 cm)
+CHART_COLS = 10  #: columns of the default width per chart (16.9 cm)
 
 
-CHART_ROWS = 19  # rows of the default height per chart row (10 cm)
+CHART_ROWS = 19  #: rows of the default height per chart row (10 cm)
 
 
 def chart_grid(ws, charts):

@@ -344,6 +344,7 @@ class LiveFigure:
             return out.getvalue()
 
     def close(self) -> None:
+        """Close the figure and its canvas or image."""
         if self.live:
             self.view.close()
         else:

@@ -28,7 +28,7 @@ __all__ = ["ValueSlider", "to_si", "from_browser", "SliderSpec", "ChoiceSpec", "
 
 #: Media types of the exported workbook and case file (the download links).
 MIME_XLSX = "application/vnd.openxmlformats-officedocument.spreadsheetml.sheet"
-MIME_TOML = "application/toml"
+MIME_TOML = "application/toml"  #: see MIME_XLSX
 
 
 def _decimals(step: float) -> int:
@@ -151,6 +151,7 @@ class ValueSlider:
 
     @property
     def disabled(self) -> bool:
+        """Whether the slider and its box are greyed out (settable)."""
         return self.slider.disabled
 
     @disabled.setter
@@ -253,9 +254,9 @@ def from_browser(change) -> bool:
 
 @dataclass(frozen=True)
 class SliderSpec:
-    """One slider of :class:`ModelExplorer`.
+    """One slider of :class:`~trackcalc.ui.widgets.ModelExplorer`.
 
-    Attributes: ``name`` (key in :attr:`ModelExplorer.sliders`), ``table``
+    Attributes: ``name`` (key in :attr:`~trackcalc.ui.widgets.ModelExplorer.sliders`), ``table``
     and ``key`` of the case parameter, ``label`` and ``unit`` shown beside
     the slider, ``to_si`` (SI value of one display unit), ``step`` and
     ``fmt`` (readout format) of the slider, and the functions ``lo`` and
@@ -286,7 +287,7 @@ class SliderSpec:
 
 @dataclass(frozen=True)
 class ChoiceSpec:
-    """One set of toggle buttons of :class:`ModelExplorer`: a case key with named values."""
+    """One set of toggle buttons of ``ModelExplorer``: a case key with named values."""
 
     name: str
     table: str

@@ -210,7 +210,7 @@ class ModelExplorer(Explorer):
 
     Notes
     -----
-    Each change builds a new case with :meth:`Case.replace` from the
+    Each change builds a new case with :meth:`~trackcalc.models.case.Case.replace` from the
     starting case: a control that has not been moved keeps the case's exact
     value (the browser's rounding of a slider to its step is not a move,
     :class:`ValueSlider`), a moved one gives the decimal it shows.  The case
@@ -519,7 +519,7 @@ class ModelExplorer(Explorer):
         Returns
         -------
         pathlib.Path or None
-            the workbook written (:func:`trackcalc.iotools.workbook.write_workbook`,
+            the workbook written (:func:`trackcalc.reports.workbook.write_workbook`,
             the node-by-node sheets at the panels' slip), or None if it
             could not be: :attr:`export_status` says why
         """

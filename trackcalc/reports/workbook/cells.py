@@ -126,7 +126,7 @@ _CHARS_PER_WIDTH = 1.15
 _CHARS_PER_WIDTH_BOLD = 1.0
 
 
-LINE_HEIGHT = 15.0  # points, one line of 11 pt text
+LINE_HEIGHT = 15.0  #: points, one line of 11 pt text
 
 
 def wrapped_lines(text, width: float, bold=False) -> int:
@@ -246,9 +246,11 @@ class Writer:
             ws["A2"].font = Font(italic=True)
 
 
+#: The About sheet's status line of a workbook as written, and of one edited since.
 STATUS_OK = "Results up to date with these inputs."
 
 
+#: See STATUS_OK.
 STATUS_STALE = ("Inputs edited since export: formulas have recalculated, the solver values "
                  "(grey) and the Results of the non-uniform models have not; run trackcalc run "
                  "on this workbook.")

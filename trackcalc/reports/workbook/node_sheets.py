@@ -74,6 +74,7 @@ __all__ = ["PRINT_NODES", "SHEET_TITLES", "write_node_sheet"]
 PRINT_NODES = 60
 
 
+#: The name of each model's sheet.
 SHEET_TITLES = {"uniform": "Uniform", "trapezoidal": "Trapezoidal", "rigid": "Rigid",
                  "flexible": "Flexible"}
 

@@ -198,7 +198,7 @@ def plot_traction_comparison(comparison, quantity="drawbar_pull", ax=None, bins=
     -----
     The medians are binned per weight, since each weight has its own model
     curve; a heavier load's curve is drawn darker.  Each model has its
-    colour (:data:`MODEL_COLOURS`) and dash
+    colour (:data:`~trackcalc.core.styles.MODEL_COLOURS`) and dash
     (:data:`trackcalc.core.styles.MODEL_DASHES`) of every other plot.
 
     Examples

@@ -91,7 +91,7 @@ def plot_performance(df, axes=None):
 
     Notes
     -----
-    Each model keeps its colour of :data:`MODEL_COLOURS`; any other label in
+    Each model keeps its colour of :data:`~trackcalc.core.styles.MODEL_COLOURS`; any other label in
     ``df["model"]`` (such as ``"rigid (chapter)"`` for a renamed sweep) takes
     the next colour of the cycle.
 
