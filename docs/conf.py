@@ -96,7 +96,8 @@ nitpick_ignore_regex = [
 # --- HTML ----------------------------------------------------------------------------------
 html_theme = "pydata_sphinx_theme"
 html_title = f"trackcalc {release}"
-html_static_path = []
+html_static_path = ["_static"]
+html_css_files = ["trackcalc.css"]
 html_theme_options = {
     "navigation_with_keys": False,
     "show_toc_level": 2,

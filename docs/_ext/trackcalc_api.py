@@ -27,9 +27,13 @@ import importlib
 import importlib.util
 import inspect
 import pkgutil
+import re
 from pathlib import Path
 
+from docutils import nodes
+from sphinx import addnodes
 from sphinx.pycode import ModuleAnalyzer
+from sphinx.transforms.post_transforms import SphinxPostTransform
 from sphinx.util import logging
 
 logger = logging.getLogger(__name__)
@@ -228,7 +232,10 @@ def page_text(module: str, names: list[Name]) -> str:
     for n in own:
         if n.kind in ("class", "exception"):
             directive = "autoexception" if n.kind == "exception" else "autoclass"
-            lines += [f".. {directive}:: {n.name}", "   :members:", "   :show-inheritance:"]
+            lines += [f".. {directive}:: {n.name}", "   :members:"]
+            bases = getattr(importlib.import_module(module), n.name).__bases__
+            if any(b not in (object, tuple) for b in bases):  # not "Bases: object"
+                lines += ["   :show-inheritance:"]
         elif n.kind == "function":
             lines += [f".. autofunction:: {n.name}"]
         elif n.kind == "data":
@@ -399,7 +406,46 @@ def _retarget(node, target):
     return new
 
 
+#: Inline code that names a dotted path: ``equations.soil.bekker_pressure``, ``trackcalc.sweep()``.
+DOTTED = re.compile(r"(?:[A-Za-z_]\w*\.)+[A-Za-z_]\w*(?:\(\))?")
+
+
+class CodeLinks(SphinxPostTransform):
+    """Inline code that names a documented object links to its entry.
+
+    The user guide names functions by their path inside the package, in code
+    (``equations.soil.bekker_pressure`` is ``trackcalc.equations.soil.bekker_pressure``,
+    docs/model.md); a path that is an entry of the reference, directly or as a re-export,
+    becomes a link to it.  Anything else stays plain code: no guess, no warning.
+    """
+
+    default_priority = 5  # before Sphinx resolves the references (10)
+
+    def run(self, **kwargs) -> None:
+        domain = self.env.get_domain("py")
+        for node in list(self.document.findall(nodes.literal)):
+            if isinstance(node.parent, (nodes.reference, addnodes.pending_xref)) \
+                    or "xref" in node.get("classes", []):
+                continue
+            text = node.astext()
+            if not DOTTED.fullmatch(text):
+                continue
+            path = text.removesuffix("()")
+            for candidate in (path, f"{PACKAGE}.{path}"):
+                target = candidate if candidate in domain.objects else _canonical(candidate)
+                if target in domain.objects or target in domain.modules:
+                    ref = addnodes.pending_xref(
+                        "", refdomain="py", reftype="obj", reftarget=target,
+                        refexplicit=True, refwarn=False, refdoc=self.env.docname)
+                    ref["py:module"] = None
+                    ref["py:class"] = None
+                    node.replace_self(ref)
+                    ref += node
+                    break
+
+
 def setup(app):
     app.connect("config-inited", write_pages)
     app.connect("missing-reference", resolve_alias)
+    app.add_post_transform(CodeLinks)
     return {"parallel_read_safe": True, "parallel_write_safe": True, "version": "1"}
