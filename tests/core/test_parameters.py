@@ -549,3 +549,30 @@ def test_likely_units_agree_with_pint():
     for kind, units in LIKELY_UNITS.items():
         for unit, factor in units:
             assert to_si(f"1 {unit}", kind, "x", n=0.7) == pytest.approx(factor, rel=1e-12), unit
+
+
+# ---------------------------------------------------------------------------
+# the key a mistyped key meant
+
+
+@pytest.mark.parametrize("table, key, hint", [
+    ("track", "pretention", "did you mean pretension?"),      # issue 17
+    ("soil", "weight", "weight belongs in [vehicle]"),         # a key in the wrong table
+    ("vehicle", "pretension", "pretension belongs in [track]"),
+    ("soil", "k", "did you mean K?"),                          # letter case first
+    ("soil", "K_C", "did you mean k_c?"),
+    ("soil", "c_aa", "did you mean c_a?"),
+    ("soil", "pretension_kN", "did you mean [track] pretension?"),
+    ("vehicle", "wieght", "did you mean weight?"),
+    ("soil", "bogus", ""),
+])
+def test_key_hint_names_the_key_meant(table, key, hint):
+    assert registry.key_hint(table, key) == hint
+
+
+def test_key_hint_spells_keys_as_the_caller_does():
+    spell = lambda t, k: f"{t}.{k}"  # noqa: E731
+    assert registry.key_hint("soil", "weight", spell=spell) == (
+        "did you mean vehicle.weight? (weight belongs in [vehicle])")
+    assert registry.key_hint("run", "slip_strat", ("slip_start", "slip_stop"), spell=spell) \
+        == "did you mean run.slip_start or run.slip_stop?"

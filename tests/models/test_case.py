@@ -418,3 +418,50 @@ def test_an_invalid_case_is_an_error_without_warnings(case_file, recwarn):
 def test_case_replace_does_not_warn(case, recwarn):
     case.replace(track__width=400.0)  # a program, not a file: it means what it says
     assert len(recwarn) == 0
+
+
+# ---------------------------------------------------------------------------
+# issue 17: the key meant, a plain fraction, the default file's comments
+
+
+@pytest.mark.parametrize("old, new, message", [
+    ('pretension = "2.5 kN"', 'pretention = "2.5 kN"',
+     "unknown key [track] pretention; did you mean pretension? (known keys: width, "),
+    ('c_a = "2.69 kPa"', 'weight = "24 kN"',
+     "unknown key [soil] weight: weight belongs in [vehicle]"),
+    ("c_a = ", "c_aa = ", "unknown key [soil] c_aa; did you mean c_a? (known keys: "),
+    ("[run]", "[runs]", "unknown table [runs]; did you mean [run]? (known tables: soil, "
+                        "vehicle, track, run, correlation)"),
+    ("models = [", "model = [", "unknown key [run] model; did you mean models?"),
+    ("slip = { start", "slip = { strat",
+     "unknown key [run] slip.strat; did you mean slip.start? (known keys of [run] slip: "),
+    ("# trackcalc case file", 'weight = "24 kN"\n# x',
+     'weight = "24 kN" stands above every table line: it is a key of [vehicle]; move it '
+     "below the [vehicle] line"),
+    ('K = "25 mm"', 'K = { value = "25 mm", sdd = "2 mm" }', "unknown key 'sdd' (did you "
+                                                            "mean 'sd'?)"),
+])
+def test_an_unknown_key_in_a_case_file_names_the_key_meant(case_file, old, new, message):
+    path = case_file([(old, new)])
+    with pytest.raises(CaseFileError) as info:
+        load_case(path)
+    assert message in str(info.value)
+    assert "\n" not in str(info.value)
+
+
+@pytest.mark.parametrize("name, message", [
+    ("soil__k", "unknown key [soil] k (soil__k): did you mean soil__K? (known keys of [soil]: "),
+    ("soil__weight", "unknown key [soil] weight (soil__weight): did you mean vehicle__weight? "
+                     "(weight belongs in [vehicle])"),
+    ("track__pretention", "did you mean track__pretension?"),
+    ("run__slips", "did you mean run__slip?"),
+    ("K", "unknown parameter 'K': did you mean soil__K? (keys are table__key)"),
+    ("soil_K", "did you mean soil__K?"),
+    ("soil.K", "did you mean soil__K?"),
+    ("trak__width", "did you mean track__width?"),
+    ("xyz", "unknown parameter 'xyz': use table__key, e.g. soil__c_a"),
+])
+def test_case_replace_names_the_key_meant(case, name, message):
+    with pytest.raises(InputError) as info:
+        case.replace(**{name: 1.0})
+    assert message in str(info.value)

@@ -11,6 +11,7 @@ fit tables show, and where the quantity comes from in the chapter.
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import math
 import numbers
 from dataclasses import dataclass
@@ -22,7 +23,7 @@ from .units import SI_UNITS, parse_number, to_si
 __all__ = ["Parameter", "PARAMETERS", "FIT_QUANTITIES", "MODEL_NAMES", "FLAT_MODELS",
            "WHEELED_MODELS", "SINKAGE_MODES",
            "EXIT_RULES", "SHEAR_LAWS", "INTERNAL_RESISTANCE_RULES", "spec", "parameter", "by_key",
-           "display_unit"]
+           "display_unit", "CASE_TABLES", "key_hint"]
 
 #: The flat track models: a pressure distribution over a flat contact of length L.
 FLAT_MODELS = ("uniform", "trapezoidal")
@@ -545,6 +546,84 @@ def by_key(key: str) -> Parameter:
         raise KeyError(f"no parameter {key!r} in the registry") from None
 
 
+#: The tables of a case file whose keys the registry describes.
+CASE_TABLES = ("soil", "vehicle", "track")
+
+
+def _near(name: str, candidates) -> list[str]:
+    """The candidates ``name`` is most likely a misspelling of: the same letters in another
+    case first, then :func:`difflib.get_close_matches` on lower case (best first)."""
+    candidates = list(candidates)
+    low = {}
+    for c in candidates:
+        low.setdefault(c.lower(), c)
+    same = [c for c in candidates if c.lower() == name.lower() and c != name]
+    if same:
+        return same
+    return [low[m] for m in difflib.get_close_matches(name.lower(), list(low), n=2)]
+
+
+def key_hint(table: str, key: str, known=None, spell=None) -> str:
+    """What a key unknown in ``table`` most likely meant, as a phrase for its error message.
+
+    Parameters
+    ----------
+    table : str
+        the table the key was found in, e.g. ``"track"`` [-]
+    key : str
+        the unknown key, as written [-]
+    known : sequence of str, optional
+        the keys of ``table``; default the registry's (:func:`spec`) [-]
+    spell : callable, optional
+        ``spell(table, key)``: how the caller's user writes a key, e.g.
+        ``lambda t, k: f"{t}__{k}"`` for :meth:`Case.replace
+        <trackcalc.models.case.Case.replace>`; default a case file's ``k`` (same
+        table) or ``[t] k`` [-]
+
+    Returns
+    -------
+    str
+        ``"did you mean pretension?"``, ``"weight belongs in [vehicle]"`` (a key
+        of another table of the registry, spelt exactly), or ``""`` when no key
+        is near [-]
+
+    Examples
+    --------
+    >>> key_hint("track", "pretention")
+    'did you mean pretension?'
+    >>> key_hint("soil", "weight")
+    'weight belongs in [vehicle]'
+    >>> key_hint("soil", "k"), key_hint("soil", "pretension_kN")
+    ('did you mean K?', 'did you mean [track] pretension?')
+    >>> key_hint("soil", "weight", spell=lambda t, k: f"{t}__{k}")
+    'did you mean vehicle__weight? (weight belongs in [vehicle])'
+    >>> key_hint("soil", "bogus")
+    ''
+    """
+    key = str(key)
+    own = list(spec(table)) if known is None else list(known)
+    others = [t for t in CASE_TABLES if t != table]
+    custom = spell is not None
+    spell = spell or (lambda t, k: k if t == table else f"[{t}] {k}")
+    for t in others:  # a key of another table, spelt exactly
+        if key in _BY_TABLE_KEY_CASE.get(t, ()):
+            if custom:
+                return f"did you mean {spell(t, key)}? ({key} belongs in [{t}])"
+            return f"{key} belongs in [{t}]"
+    found = [(table, k) for k in _near(key, own)]
+    if not found:
+        for t in others:
+            found += [(t, k) for k in _near(key, _BY_TABLE_KEY_CASE[t])]
+        if len(found) > 1:  # the nearest of all tables, or several equally near
+            ratio = {f: difflib.SequenceMatcher(None, key.lower(), f[1].lower()).ratio()
+                     for f in found}
+            best = max(ratio.values())
+            found = [f for f in found if ratio[f] == best]
+    if not found:
+        return ""
+    return "did you mean " + " or ".join(spell(t, k) for t, k in found) + "?"
+
+
 def display_unit(name, unit):
     """Display unit and SI value of one display unit of a quantity, from the registry.
 
@@ -581,3 +660,4 @@ def display_unit(name, unit):
 
 _BY_TABLE_KEY = {(p.table, p.key): p for p in PARAMETERS + FIT_QUANTITIES}
 _BY_KEY = {p.key: p for p in PARAMETERS + FIT_QUANTITIES}
+_BY_TABLE_KEY_CASE = {t: tuple(p.key for p in PARAMETERS if p.table == t) for t in CASE_TABLES}

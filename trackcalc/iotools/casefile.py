@@ -21,6 +21,7 @@ interval), with correlations in a ``[correlation]`` table; they make
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import math
 import numbers
 import tomllib
@@ -30,14 +31,17 @@ from typing import Any
 import numpy as np
 
 from ..core.errors import CaseFileError, InputError, PlausibilityWarning
-from ..core.parameters import Parameter
+from ..core.parameters import CASE_TABLES, Parameter, key_hint
 from ..core.parameters import spec as table_spec
 from ..core.units import likely_units, to_si
 from ..models.case import Case, Run, Soil, Track, Uncertainty, Vehicle, check_case, make_run
 from . import terrain
 from .datafiles import data_file
 
-__all__ = ["default_case", "parse_case", "default_case_text"]
+__all__ = ["default_case", "parse_case", "default_case_text", "unknown_key_message"]
+
+#: The tables of a case file, in the order they are read.
+_TABLES = (*CASE_TABLES, "run", "correlation")
 
 #: What the values of each table are compared with, in a plausibility warning.
 _REAL = {"soil": "soils", "vehicle": "vehicles", "track": "tracks"}
@@ -137,7 +141,9 @@ def _split_uncertain(data: dict, table: str, where: str) -> tuple[dict, dict]:
         _number_parameter(spec[key], label, v)
         unknown = [k for k in v if k not in _UNCERTAIN_KEYS]
         if unknown:
-            raise CaseFileError(f"{label} = {_inline(v)}: unknown key {unknown[0]!r}; an "
+            near = difflib.get_close_matches(str(unknown[0]).lower(), _UNCERTAIN_KEYS, n=1)
+            hint = f" (did you mean {near[0]!r}?)" if near else ""
+            raise CaseFileError(f"{label} = {_inline(v)}: unknown key {unknown[0]!r}{hint}; an "
                                 f"uncertain value is {_FORM}")
         if ("sd" in v) == ("interval" in v):
             raise CaseFileError(f"{label} = {_inline(v)}: give sd or interval"
@@ -214,9 +220,7 @@ def _read_table(raw: dict, table: str, where: str,
         raise CaseFileError(f"{where}[{table}] must be a table")
     unknown = sorted(set(data) - set(spec))
     if unknown:
-        raise CaseFileError(
-            f"{where}unknown key [{table}] {unknown[0]}; known keys: {', '.join(spec)}"
-        )
+        raise CaseFileError(f"{where}{unknown_key_message(table, unknown[0])}")
     given = set(data)  # only the user's own values are judged, not those filled in
     data, uncertain = _split_uncertain(data, table, where)
     if "n" in uncertain:  # the units of k_c, k_phi (and their sd) need n first
@@ -308,13 +312,71 @@ def _fill_soil(data: dict, where: str) -> dict:
     return out
 
 
+#: The keys of ``[run]`` and of its ``slip`` table.
+_RUN_KEYS = ("models", "slip")
+_SLIP_KEYS = ("start", "stop", "num")
+
+
+def unknown_key_message(table: str, key: str, known=None) -> str:
+    """The message of a key that ``[table]`` does not have: what it most likely meant.
+
+    Parameters
+    ----------
+    table : str
+        ``"soil"``, ``"vehicle"``, ``"track"`` or ``"run"`` [-]
+    key : str
+        the key as written; ``"slip.x"`` for a key of ``[run] slip`` [-]
+    known : sequence of str, optional
+        the table's keys; default the registry's [-]
+
+    Returns
+    -------
+    str
+        ``unknown key [table] key``, then the key probably meant
+        (:func:`~trackcalc.core.parameters.key_hint`) and the known keys; for a
+        key of another table, only where it belongs [-]
+
+    Examples
+    --------
+    >>> unknown_key_message("soil", "weight")
+    'unknown key [soil] weight: weight belongs in [vehicle]'
+    >>> unknown_key_message("run", "model", ("models", "slip"))
+    'unknown key [run] model; did you mean models? (known keys: models, slip)'
+    """
+    own = table_spec(table) if known is None else known
+    if key.startswith("slip.") and table == "run":
+        hint = key_hint("run", key[5:], own, spell=lambda t, k: f"slip.{k}")
+        if not hint.startswith("did you mean slip."):
+            hint = ""
+        listed = f"known keys of [run] slip: {', '.join(own)}"
+    else:
+        hint = key_hint(table, key, own)
+        listed = f"known keys: {', '.join(own)}"
+    if "belongs in" in hint:
+        return f"unknown key [{table}] {key}: {hint}"
+    if hint:
+        return f"unknown key [{table}] {key}; {hint} ({listed})"
+    return f"unknown key [{table}] {key}; {listed}"
+
+
+def _unknown_table_message(name: str, value) -> str:
+    """The message of a table (or a top-level key) that a case file does not have."""
+    for t in CASE_TABLES:  # a key written above every table line
+        if not isinstance(value, dict) and name in table_spec(t):
+            return (f"{name} = {_shown(value)} stands above every table line: it is a key of "
+                    f"[{t}]; move it below the [{t}] line")
+    near = difflib.get_close_matches(str(name).lower(), _TABLES, n=1)
+    hint = f"; did you mean [{near[0]}]?" if near else ""
+    return f"unknown table [{name}]{hint} (known tables: {', '.join(_TABLES)})"
+
+
 def _read_run(raw: dict, where: str) -> Run:
     data = raw.get("run", {})
     if not isinstance(data, dict):
         raise CaseFileError(f"{where}[run] must be a table")
     unknown = sorted(set(data) - {"models", "slip"})
     if unknown:
-        raise CaseFileError(f"{where}unknown key [run] {unknown[0]}; known keys: models, slip")
+        raise CaseFileError(f"{where}{unknown_key_message('run', unknown[0], _RUN_KEYS)}")
     models = data.get("models", list(Run.models))
     if isinstance(models, str):
         models = [m.strip() for m in models.split(",")]
@@ -323,9 +385,10 @@ def _read_run(raw: dict, where: str) -> Run:
     slip = data.get("slip", {})
     if not isinstance(slip, dict):
         raise CaseFileError(f"{where}[run] slip must be a table {{start, stop, num}}")
-    unknown = sorted(set(slip) - {"start", "stop", "num"})
+    unknown = sorted(set(slip) - set(_SLIP_KEYS))
     if unknown:
-        raise CaseFileError(f"{where}unknown key [run] slip.{unknown[0]}; known: start, stop, num")
+        msg = unknown_key_message("run", f"slip.{unknown[0]}", _SLIP_KEYS)
+        raise CaseFileError(f"{where}{msg}")
     start = slip.get("start", Run.slip_start)
     stop = slip.get("stop", Run.slip_stop)
     num = slip.get("num", Run.slip_num)
@@ -413,10 +476,9 @@ def parse_case(raw: dict, origin: str = "<dict>") -> Case:
     where = "" if origin.startswith("<") else f"{origin}: "
     if not isinstance(raw, dict):
         raise CaseFileError(f"{where}a case must be a table of tables")
-    unknown = sorted(set(raw) - {"soil", "vehicle", "track", "run", "correlation"})
+    unknown = sorted(set(raw) - set(_TABLES))
     if unknown:
-        raise CaseFileError(f"{where}unknown table [{unknown[0]}]; known tables: soil, vehicle, "
-                            "track, run, correlation")
+        raise CaseFileError(f"{where}{_unknown_table_message(unknown[0], raw[unknown[0]])}")
     notes: list[str] = []
     sds: dict[str, float] = {}
     soil = Soil(**_read_table(raw, "soil", where, notes, sds))

@@ -9,13 +9,14 @@ derives variants with the same checks, from the parameter registry
 from __future__ import annotations
 
 import dataclasses
+import difflib
 from dataclasses import dataclass, field
 from typing import Any, NamedTuple
 
 import numpy as np
 
 from ..core.errors import InputError
-from ..core.parameters import MODEL_NAMES, spec
+from ..core.parameters import CASE_TABLES, MODEL_NAMES, key_hint, spec
 from ..equations.soil import bekker_modulus, mohr_coulomb_shear_strength, rubber_friction_limit
 
 __all__ = ["Soil", "Vehicle", "Track", "Run", "Case", "Uncertainty", "ShearLaw", "track_shear",
@@ -295,7 +296,7 @@ class Case:
         for name, value in changes.items():
             table, _, key = name.partition("__")
             if table not in tables or not key:
-                raise InputError(f"unknown parameter {name!r}: use table__key, e.g. soil__c_a")
+                raise InputError(f"unknown parameter {name!r}: {_replace_hint(name)}")
             tables[table][key] = value
         n = tables["soil"].get("n", self.soil.n)
         if "n" in tables["soil"]:
@@ -305,8 +306,7 @@ class Case:
             known = spec(table)
             for key in tables[table]:
                 if key not in known:
-                    raise InputError(f"unknown key [{table}] {key}; known keys: "
-                                     f"{', '.join(known)}")
+                    raise InputError(_unknown_key(table, key, known))
             values = {key: known[key].convert(v, f"[{table}] {key}", n=n)
                       for key, v in tables[table].items()}
             new[table] = dataclasses.replace(getattr(self, table), **values) if values \
@@ -315,7 +315,7 @@ class Case:
         if tables["run"]:
             unknown = sorted(set(tables["run"]) - {"models", "slip"})
             if unknown:
-                raise InputError(f"unknown key [run] {unknown[0]}; known keys: models, slip")
+                raise InputError(_unknown_key("run", unknown[0], ("models", "slip")))
             slip = dict(tables["run"].get("slip", {}))
             run = make_run(tables["run"].get("models", run.models),
                            slip.get("start", run.slip_start), slip.get("stop", run.slip_stop),
@@ -455,6 +455,37 @@ class Case:
         lines.append(f"run: {', '.join(run.models)} at {run.slip_num} slips from "
                      f"{run.slip_start:.6g} to {run.slip_stop:.6g}")
         return "\n".join(lines)
+
+
+def _unknown_key(table: str, key: str, known) -> str:
+    """The message of a :meth:`Case.replace` key that ``table`` does not have."""
+    hint = key_hint(table, key, known, spell=lambda t, k: f"{t}__{k}")
+    head = f"unknown key [{table}] {key} ({table}__{key})"
+    if "belongs in" in hint:
+        return f"{head}: {hint}"
+    listed = f"known keys of [{table}]: {', '.join(known)}"
+    return f"{head}: {hint} ({listed})" if hint else f"{head}; {listed}"
+
+
+def _replace_hint(name: str) -> str:
+    """What a :meth:`Case.replace` name that is not ``table__key`` most likely meant."""
+    keys = {t: [*spec(t)] for t in CASE_TABLES}
+    keys["run"] = ["models", "slip"]
+    spelled = [f"{t}__{k}" for t, ks in keys.items() for k in ks]
+    for t in CASE_TABLES:  # a bare key: its table in front
+        if name in keys[t]:
+            return f"did you mean {t}__{name}? (keys are table__key)"
+    table, sep, key = name.replace(".", "__").partition("__")
+    if not sep:  # one underscore, "soil_K": the first word may be the table
+        table, _, key = name.partition("_")
+    near = difflib.get_close_matches(table.lower(), list(keys), n=1)
+    if near and key in keys[near[0]]:
+        return f"did you mean {near[0]}__{key}? (keys are table__key)"
+    low = {s.lower(): s for s in spelled}
+    near = [low[m] for m in difflib.get_close_matches(name.lower(), list(low), n=2)]
+    if near:
+        return f"did you mean {' or '.join(near)}? (keys are table__key)"
+    return "use table__key, e.g. soil__c_a"
 
 
 #: Choices :meth:`Case.summary` shows only when the case does not take the default.
