@@ -9,6 +9,7 @@ this reader take from :mod:`.workbook_format`.
 
 from __future__ import annotations
 
+import difflib
 import io
 import re
 import warnings
@@ -19,7 +20,7 @@ from pathlib import Path
 from xml.etree.ElementTree import ParseError
 
 from ..core.errors import CaseFileError
-from ..core.parameters import PARAMETERS
+from ..core.parameters import CASE_TABLES, PARAMETERS, key_hint, spec
 from ..models.case import Case
 from .casefile import parse_case
 from .workbook_format import (
@@ -28,6 +29,7 @@ from .workbook_format import (
     FORMAT_PREFIX,
     INPUTS_SHEET,
     KEY_HEADER,
+    RUN_ROWS,
     SD_HEADERS,
     UNCERTAINTY_SHEET,
     VALUE_HEADER,
@@ -49,17 +51,62 @@ class WorkbookInputs:
 
 
 
-def _cell_message(msg: str, cells: dict) -> str:
-    """Append the Inputs cell of the first ``[table] key`` the message names."""
+#: The keys of each table on the Inputs sheet, as the sheet writes them (``run.slip_start``).
+_SHEET_KEYS = {t: tuple(spec(t)) for t in CASE_TABLES}
+_SHEET_KEYS["run"] = tuple(key.split(".", 1)[1] for key, *_ in RUN_ROWS)
+
+
+def _cell_message(msg: str, cells: dict, uncertain: dict | None = None) -> str:
+    """Append the cell of the first ``[table] key`` (or correlation pair) the message names.
+
+    ``cells`` maps ``table.key`` to its Inputs value cell; ``uncertain`` maps
+    ``table.key`` to the Uncertainty sheet's sd and unit cells, and each
+    correlation pair to its cell, for the messages about an sd, an interval or
+    a correlation.
+    """
+    uncertain = uncertain or {}
+    m = re.search(r'\[correlation\] "([^"]*)"', msg)
+    if m and uncertain.get(m.group(1)):
+        return f"{msg} (cell {uncertain[m.group(1)][0]})"
     m = re.search(r"\[(soil|vehicle|track|run)\] (?:slip\.)?(\w+)", msg)
     if m:
         table, key = m.groups()
         if table == "run" and "slip." in msg[m.start():m.end()]:
             key = "slip_" + key
+        after = msg[m.end():]
+        if f"{table}.{key}" in uncertain and re.match(r" (sd|interval)\b| = \{", after):
+            sd_cell, unit_cell = uncertain[f"{table}.{key}"]
+            return f"{msg} (cell {sd_cell}, its unit in {unit_cell})"
         ref = cells.get(f"{table}.{key}")
         if ref:
             return f"{msg} (cell Inputs!{ref})"
     return msg
+
+
+def _unknown_input(table: str, name: str) -> str | None:
+    """The message of a ``table.name`` that is no key of the sheet; None for a row that is
+    no key at all (a note whose table is nothing like a case table's name)."""
+    spell = lambda t, k: f"{t}.{k}"  # noqa: E731 - how the sheet writes a key
+    if table in _SHEET_KEYS:
+        hint = key_hint(table, name, _SHEET_KEYS[table], spell=spell)
+    else:
+        near = [t for t in _SHEET_KEYS if t.lower() == table.lower()] or \
+            difflib.get_close_matches(table.lower(), list(_SHEET_KEYS), n=1)
+        homes = [t for t in _SHEET_KEYS if name in _SHEET_KEYS[t]]
+        if near and name in _SHEET_KEYS[near[0]]:
+            hint = f"did you mean {near[0]}.{name}?"
+        elif homes:
+            hint = f"did you mean {homes[0]}.{name}?"
+        elif near:
+            hint = ""
+        else:
+            return None
+    listed = ", ".join(f"{table}.{k}" for k in _SHEET_KEYS.get(table, ()))
+    text = f"unknown key {table}.{name}"
+    if hint:
+        return f"{text}; {hint}"
+    return f"{text}; known keys: {listed}" if listed else (
+        f"{text}: tables are {', '.join(_SHEET_KEYS)}")
 
 
 def read_workbook(path) -> WorkbookInputs:
@@ -144,11 +191,17 @@ def read_workbook(path) -> WorkbookInputs:
     cached = None
     node_slip = None
     for r in range(header + 1, ws.max_row + 1):
-        key = ws.cell(row=r, column=kcol).value
-        if not isinstance(key, str) or not re.fullmatch(r"(soil|vehicle|track|run)\.\w+",
-                                                        key.strip()):
+        key_cell = ws.cell(row=r, column=kcol)
+        key = key_cell.value
+        m = re.fullmatch(r"(\w+)\.(\w+)", key.strip()) if isinstance(key, str) else None
+        if m is None:
             continue
         key = key.strip()
+        if m.group(2) not in _SHEET_KEYS.get(m.group(1), ()):
+            msg = _unknown_input(*m.groups())
+            if msg is None:
+                continue
+            raise CaseFileError(f"{p}: {msg} (cell {INPUTS_SHEET}!{key_cell.coordinate})")
         if key in seen:
             raise CaseFileError(f"{p}: key {key} appears twice on the Inputs sheet")
         seen.add(key)
@@ -189,23 +242,26 @@ def read_workbook(path) -> WorkbookInputs:
                 raw["run"][name] = v
             continue
         raw[table][name] = v
-    _read_uncertainty(p, wb, raw)
+    uncertain = _read_uncertainty(p, wb, raw)
     try:
         case = parse_case(raw, origin=str(p))
     except CaseFileError as exc:
-        raise CaseFileError(_cell_message(str(exc), cells)) from None
+        raise CaseFileError(_cell_message(str(exc), cells, uncertain)) from None
     return WorkbookInputs(case=case, node_slip=node_slip)
 
 
-def _read_uncertainty(p, book, raw) -> None:
+def _read_uncertainty(p, book, raw) -> dict:
     """The Uncertainty sheet's sds and correlations, into ``raw`` as a case file gives them.
 
-    Each ``key | sd`` row makes the Inputs value ``{value, sd}``; each ``pair |
+    Each ``key | sd | unit`` row makes the Inputs value ``{value, sd}``, the sd
+    read in the unit of its row (:func:`_sd_in_unit`); each ``pair |
     correlation`` row goes into ``raw["correlation"]``; :func:`parse_case` checks
-    them as it checks a case file's.
+    them as it checks a case file's.  Returns the cells of each row, for the
+    messages: ``{"table.key": (sd cell, unit cell), pair: (cell, None)}``.
     """
+    cells: dict = {}
     if UNCERTAINTY_SHEET not in book.sheetnames:
-        return
+        return cells
     ws = book[UNCERTAINTY_SHEET]
     mode = None
     for r in range(1, ws.max_row + 1):
@@ -220,13 +276,54 @@ def _read_uncertainty(p, book, raw) -> None:
             continue
         where = f"{UNCERTAINTY_SHEET}!{ws.cell(row=r, column=2).coordinate}"
         if mode == "sd":
-            table, _, key = a.strip().partition(".")
-            if table not in ("soil", "vehicle", "track") or key not in raw[table]:
-                raise CaseFileError(f"{p}: {a.strip()} (cell {where}) has an sd but no value "
+            name = a.strip()
+            table, _, key = name.partition(".")
+            if table not in CASE_TABLES or key not in _SHEET_KEYS[table]:
+                msg = _unknown_input(table, key) or f"unknown key {name}"
+                raise CaseFileError(f"{p}: {msg} (cell {UNCERTAINTY_SHEET}!"
+                                    f"{ws.cell(row=r, column=1).coordinate})")
+            if key not in raw[table]:
+                raise CaseFileError(f"{p}: {name} (cell {where}) has an sd but no value "
                                     "on the Inputs sheet")
-            raw[table][key] = {"value": raw[table][key], "sd": b}
+            unit_cell = ws.cell(row=r, column=3)
+            unit_where = f"{UNCERTAINTY_SHEET}!{unit_cell.coordinate}"
+            sd = _sd_in_unit(b, unit_cell.value, spec(table)[key],
+                             f"{p}: [{table}] {key} sd (cell {where}, its unit in {unit_where})")
+            raw[table][key] = {"value": raw[table][key], "sd": sd}
+            cells[name] = (where, unit_where)
         else:
             raw.setdefault("correlation", {})[a.strip()] = b
+            cells[a.strip()] = (where, None)
+    return cells
+
+
+#: A number alone, as a cell holds it in text: digits, a point or a comma, an exponent.
+_BARE_NUMBER = re.compile(r"\s*[-+]?(?:\d[\d.,]*|[.,]\d+)(?:[eE][-+]?\d+)?\s*")
+
+
+def _sd_in_unit(sd, unit, p, label: str):
+    """An sd cell's value in the unit its row shows, as a case file's sd gives it.
+
+    A number typed in the unit of the row (``2`` beside ``mm``) is that many of
+    the unit: ``"2 mm"``.  In the key's SI unit (the unit the workbook writes),
+    or with no unit (``-``, empty), the number is passed on unchanged, so that a
+    workbook's sd reads back to every digit.  A text that carries its own unit
+    (``"2 mm"``) is taken as written.
+    """
+    if unit is None or (isinstance(unit, str) and unit.strip() in ("", "-", p.si_unit)):
+        return sd
+    if not isinstance(unit, str):
+        raise CaseFileError(f"{label}: the unit {unit!r} is not a unit's name, such as "
+                            f"{p.display_unit or p.si_unit}")
+    if isinstance(sd, bool) or not isinstance(sd, (int, float, str)):
+        return sd  # parse_case names what is wrong with it
+    if isinstance(sd, str):
+        if not _BARE_NUMBER.fullmatch(sd):
+            return sd  # it carries its own unit
+        sd = sd.strip()
+    else:
+        sd = repr(sd)
+    return f"{sd} {unit.strip()}"
 
 
 def read_case_from_workbook(path) -> Case:
