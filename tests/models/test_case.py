@@ -465,3 +465,9 @@ def test_case_replace_names_the_key_meant(case, name, message):
     with pytest.raises(InputError) as info:
         case.replace(**{name: 1.0})
     assert message in str(info.value)
+
+
+def test_a_huge_integer_beyond_pythons_digit_limit_is_refused_by_name(case):
+    with pytest.raises(InputError, match=r"\[soil\] K = an integer of about 5001 digits is too "
+                                         r"large"):
+        case.replace(soil__K=10**5000)

@@ -88,11 +88,23 @@ def as_float_array(name: str, value):
 def shown_value(value) -> str:
     """A value as a message shows it: its repr, cut to 60 characters.
 
+    A whole number too long for that is shown by its first digits and its
+    number of digits (or, beyond what Python converts to text, its size).
+
     Examples
     --------
     >>> shown_value("x" * 100)
     "'xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx..."
+    >>> shown_value(10**399)
+    '10000000... (400 digits)'
     """
+    if isinstance(value, int) and not isinstance(value, bool):
+        try:
+            text = repr(value)
+        except ValueError:  # beyond Python's limit of digits in a conversion to text
+            return f"an integer of about {int(value.bit_length() * math.log10(2)) + 1} digits"
+        digits = len(text.lstrip("-"))
+        return text if len(text) <= 60 else f"{text[:8]}... ({digits} digits)"
     text = repr(value)
     return text if len(text) <= 60 else text[:57] + "..."
 

@@ -17,7 +17,7 @@ import numbers
 from dataclasses import dataclass
 from typing import Any
 
-from .errors import InputError
+from .errors import InputError, shown_value
 from .units import SI_UNITS, parse_number, to_si
 
 __all__ = ["Parameter", "PARAMETERS", "FIT_QUANTITIES", "MODEL_NAMES", "FLAT_MODELS",
@@ -282,8 +282,11 @@ class Parameter:
         if isinstance(v, numbers.Integral) and not isinstance(v, bool):
             v = int(v)  # numpy integers too (numpy's bool is no Integral)
             if abs(v) > _LARGEST_WHOLE:  # a float cannot hold it (beyond 1e308 not at all)
-                digits = len(str(abs(v)))
-                raise InputError(f"{label} = {str(v)[:8]}... ({digits} digits) is too large: "
+                try:
+                    shown = f"{str(v)[:8]}... ({len(str(abs(v)))} digits)"
+                except ValueError:  # beyond Python's limit of digits in a conversion to text
+                    shown = shown_value(v)
+                raise InputError(f"{label} = {shown} is too large: "
                                  f"valid range {p.range_text()} {p.unit}".rstrip())
         elif isinstance(v, numbers.Real) and not isinstance(v, (bool, float)):
             v = float(v)  # numpy floats

@@ -19,6 +19,7 @@ import functools
 import itertools
 import math
 import re
+import sys
 
 from .errors import InputError, shown_value
 
@@ -158,7 +159,8 @@ def to_si(value, kind: str, name: str, n: float | None = None) -> float:
     Raises
     ------
     InputError
-        for a non-numeric value, an unknown unit or a unit of the wrong kind.
+        for a non-numeric value, an unknown unit or a unit of the wrong kind, a
+        whole number beyond the largest float.
 
     Examples
     --------
@@ -172,7 +174,11 @@ def to_si(value, kind: str, name: str, n: float | None = None) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
         raise InputError(f"{name} = {shown_value(value)} is not a number or a quantity string")
     if not isinstance(value, str):
-        return float(value)
+        try:
+            return float(value)
+        except OverflowError:  # a whole number beyond the largest float
+            raise InputError(f"{name} = {shown_value(value)} is too large: the largest number "
+                             f"a computation holds is {sys.float_info.max:.4g}") from None
     text = value.strip()
     if len(text) > MAX_QUANTITY_CHARS:  # pint's parser takes quadratic time on long garbage
         raise InputError(f"{name} = {shown_value(value)} is {len(text)} characters long: not a "
