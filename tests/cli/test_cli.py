@@ -352,3 +352,44 @@ def test_a_weight_in_tonnes_on_the_command_line(case_file, capsys):
     path = case_file([('weight = "24 kN"', 'weight = "2.4 t"')])
     assert main(["run", str(path), "--model", "uniform", "--slip", "0.2:0.2:1"]) == 0
     assert "vehicle 23.536 kN on 2 tracks" in capsys.readouterr().out  # 2.4 t x 9.80665 m/s²
+
+
+# --------------------------------------------------------------------------- issue 17
+
+
+@pytest.mark.parametrize("args, command", [
+    (["fit-sinkage", "sinkage"], "fit-sinkage"),
+    (["fit-shear", "shear-rubber"], "fit-shear"),
+    (["fit-shear", "shear-steel", "--surface", "steel"], "fit-shear"),
+])
+def test_running_a_fits_toml_says_what_it_is(tmp_path, run_main, args, command):
+    from trackcalc.iotools.datafiles import sample_records
+
+    out = tmp_path / "calibrated.toml"
+    code, _, _ = run_main(args[0], sample_records(args[1]), *args[2:], "--toml", out)
+    assert code == 0
+    code, stdout, err = run_main("run", out)
+    assert code == 2 and stdout == ""
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert lines[0].startswith(f"trackcalc: error: {out}: the [soil] values that trackcalc "
+                               f"{command} --toml fitted (from ")
+    assert "not a whole case: paste its [soil] lines into a case file's [soil] table" in lines[0]
+
+
+def test_running_a_fit_tractions_toml_gives_the_case_toml_command(tmp_path, run_main):
+    from trackcalc.iotools.datafiles import data_file, sample_records
+
+    keys, whole = tmp_path / "keys.toml", tmp_path / "whole.toml"
+    code, _, _ = run_main("fit-traction", data_file("default_case.toml"),
+                          sample_records("traction"), "--free", "K", "--toml", keys,
+                          "--case-toml", whole)
+    assert code == 0
+    code, _, err = run_main("run", keys, "--model", "uniform", "--slip", "0.2:0.2:1")
+    assert code == 2
+    assert "the values soil.K that trackcalc fit-traction --toml calibrated (to " in err
+    assert ("--free K --case-toml calibrated.toml  or paste each table's lines into the same "
+            "table of a case file") in err
+    # the whole case that --case-toml wrote is a case
+    code, _, err = run_main("run", whole, "--model", "uniform", "--slip", "0.2:0.2:1")
+    assert code == 0, err

@@ -10,6 +10,7 @@ from pathlib import Path
 from ..core.errors import CaseFileError
 from ..models.case import Case
 from .casefile import parse_case
+from .soiltoml import fragment_note
 from .workbook_reader import read_case_from_workbook
 
 __all__ = ["load_case", "case_text_of", "MAX_CASE_BYTES"]
@@ -94,7 +95,9 @@ def load_case(path) -> Case:
     ------
     CaseFileError
         for a file that cannot be read, malformed TOML (with its line) or a
-        bad value.
+        bad value; for the values a fit's ``--toml`` wrote (not a whole
+        case), what they are and how to use them
+        (:func:`~trackcalc.iotools.soiltoml.fragment_note`).
 
     Notes
     -----
@@ -129,4 +132,10 @@ def load_case(path) -> Case:
         raise CaseFileError(f"{p}: malformed TOML: {exc}") from None
     except ValueError:  # an integer beyond Python's limit of digits (tomllib converts it)
         raise CaseFileError(_too_many_digits(text, f"{p}: ")) from None
-    return parse_case(raw, origin=str(p))
+    try:
+        return parse_case(raw, origin=str(p))
+    except CaseFileError:
+        note = fragment_note(text, raw)
+        if note is None:
+            raise
+        raise CaseFileError(f"{p}: {note}") from None

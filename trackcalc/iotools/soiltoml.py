@@ -11,6 +11,8 @@ values").
 from __future__ import annotations
 
 import json
+import re
+import shlex
 import tomllib
 
 import numpy as np
@@ -21,7 +23,7 @@ from ..fitting import FitResult, ShearFit, SinkageFit
 from .casefile import default_case_text
 
 __all__ = ["soil_toml", "fit_soil_toml", "case_text", "correlation_toml", "traction_fit_toml",
-           "traction_case_toml"]
+           "traction_case_toml", "fragment_note"]
 
 # ---------------------------------------------------------------------------
 # writing [soil] tables and case files
@@ -551,3 +553,136 @@ def traction_case_toml(traction_fit, records_file=None, header=()) -> str:
     if correlation:
         lines += ["", correlation_toml(correlation).rstrip("\n")]
     return "\n".join(lines) + "\n"
+
+
+# ---------------------------------------------------------------------------
+# a fragment read as if it were a case: what it is and how to use it
+
+#: The first header line of ``fit-sinkage --toml`` and ``fit-shear --toml`` (trackcalc.cli.fits).
+_FIT_HEADER = re.compile(r"\[soil\] values fitted by trackcalc \S+ \((fit-sinkage|fit-shear)\) "
+                         r"from (.+):\Z")
+#: The header line of :func:`traction_fit_toml` (and of :func:`traction_case_toml`, a whole
+#: case, which says so in a line of its own).
+_TRACTION_HEADER = re.compile(r"(.+) calibrated by trackcalc to traction records (.+):\Z")
+_WHOLE_CASE = "Every key of the starting case"
+
+
+def _header_comments(text: str) -> list[str]:
+    """The comment lines above a TOML text's first table, each without its ``#``."""
+    out = []
+    for line in text.splitlines():
+        stripped = line.strip()
+        if stripped.startswith("#"):
+            out.append(stripped[1:].strip())
+        elif stripped:
+            break
+    return out
+
+
+def _case_toml_command(made_by: str) -> str | None:
+    """The ``Made by:`` command of a ``fit-traction --toml`` with ``--case-toml`` instead."""
+    try:
+        words = shlex.split(made_by)
+    except ValueError:
+        return None
+    out, skip = [], False
+    for w in words:
+        if skip:
+            skip = False
+            continue
+        if w in ("--toml", "--case-toml"):
+            skip = True
+            continue
+        if w.startswith(("--toml=", "--case-toml=")):
+            continue
+        out.append(w)
+    if out[:2] != ["trackcalc", "fit-traction"]:
+        return None
+    return " ".join(shlex.quote(w) for w in [*out, "--case-toml", "calibrated.toml"])
+
+
+def _whole(raw, tables) -> bool:
+    """Whether ``raw`` has every table of a case and each table its required keys (a soil
+    filled from a named soil or Table 4.1 counts as whole)."""
+    for t in tables:
+        data = raw.get(t)
+        if not isinstance(data, dict):
+            return False
+        if t == "soil" and ("from_soil" in data or "table_4_1_water_content" in data):
+            continue
+        if any(p.required and k not in data for k, p in spec(t).items()):
+            return False
+    return True
+
+
+def fragment_note(text: str, raw: dict | None = None) -> str | None:
+    """What a fit's ``--toml`` fragment is and how to use it; None for any other text.
+
+    ``fit-sinkage --toml``, ``fit-shear --toml`` (:func:`fit_soil_toml`) and
+    ``fit-traction --toml`` (:func:`traction_fit_toml`) write the fitted values
+    alone, with comment lines above that say what was fitted; read as a case
+    (``trackcalc run fitted.toml``), such a file lacks the vehicle and the
+    track.  It is recognised by those comment lines, or, without them, by
+    holding only ``{ value, sd }`` values in the case's tables.  A text with
+    every table of a case and its required keys (``fit-traction --case-toml``
+    writes one), or with every table and some plain values (a case with keys
+    missing, which its own error names), is no fragment.
+
+    Parameters
+    ----------
+    text : str
+        the file's text [-]
+    raw : dict, optional
+        its tables, as ``tomllib`` reads them (read from ``text`` if not given) [-]
+
+    Returns
+    -------
+    str or None
+        one sentence: which command wrote the file, that it is not a whole
+        case, and how to use it [-]
+
+    Examples
+    --------
+    >>> text = ("# [soil] values fitted by trackcalc 0.1.0 (fit-shear) from shear.csv:\\n"
+    ...         "[soil]\\nK = { value = 0.025, sd = 0.0003 }\\n")
+    >>> print(fragment_note(text))  # doctest: +ELLIPSIS
+    the [soil] values that trackcalc fit-shear --toml fitted (from shear.csv), not a whole case: ...
+    >>> fragment_note("[soil]\\nK = 0.025\\n") is None
+    True
+    """
+    if raw is None:
+        try:
+            raw = tomllib.loads(text)
+        except (tomllib.TOMLDecodeError, ValueError):
+            return None
+    tables = ("soil", "vehicle", "track")
+    values = [v for t in tables if isinstance(raw.get(t), dict) for v in raw[t].values()]
+    fitted = bool(values) and all(isinstance(v, dict) and "value" in v for v in values)
+    if _whole(raw, tables) or (all(t in raw for t in tables) and not fitted):
+        return None  # a case, or a case with keys missing: its own error says which
+    head = _header_comments(text)
+    paste = ("paste its [soil] lines into a case file's [soil] table and its [correlation] "
+             "lines into its [correlation] table (trackcalc init case.toml writes a case to "
+             "start from; docs/case-file.md, \"Uncertain values\")")
+    for line in head:
+        m = _FIT_HEADER.match(line)
+        if m:
+            return (f"the [soil] values that trackcalc {m.group(1)} --toml fitted (from "
+                    f"{m.group(2)}), not a whole case: {paste}")
+    for line in head:
+        m = _TRACTION_HEADER.match(line)
+        if m and not any(h.startswith(_WHOLE_CASE) for h in head):
+            made = next((h[len("Made by:"):].strip() for h in head if h.startswith("Made by:")),
+                        "")
+            command = _case_toml_command(made) or (
+                "trackcalc fit-traction CASE RECORDS --free ... --case-toml calibrated.toml")
+            return (f"the values {m.group(1)} that trackcalc fit-traction --toml calibrated (to "
+                    f"{m.group(2)}), not a whole case: write the whole calibrated case with  "
+                    f"{command}  or paste each table's lines into the same table of a case "
+                    "file (docs/case-file.md, \"A case for a field test\")")
+    if (set(raw) <= {*tables, "correlation"}
+            and fitted and all({"value", "sd"} <= set(v) for v in values)):
+        return ("only values with their sd ({ value, sd }), as trackcalc fit-sinkage, fit-shear "
+                f"and fit-traction --toml write them, not a whole case: {paste} (or, for "
+                "fit-traction, write a whole case with --case-toml)")
+    return None
