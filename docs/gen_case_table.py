@@ -28,6 +28,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import sys
+from fractions import Fraction
 from pathlib import Path
 
 # document the trackcalc of this tree, not whichever one is installed
@@ -102,6 +103,9 @@ def _default(p) -> str:
         return f'`"{p.default}"`'
     if p.kind == "int":
         return f"`{p.default}`"
+    third = Fraction(p.default).limit_denominator(12)
+    if third.denominator not in (1, 2, 4, 5, 8, 10) and float(third) == p.default:
+        return f'`"{third}"`'  # a plain fraction, as the case file writes it ("1/3")
     unit = _unit(p)
     unit = "" if unit == "-" else f" {unit}"
     return f"`{p.default:.6g}`{unit}"

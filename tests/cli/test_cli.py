@@ -357,6 +357,17 @@ def test_a_weight_in_tonnes_on_the_command_line(case_file, capsys):
 # --------------------------------------------------------------------------- issue 17
 
 
+def test_init_writes_a_space_before_every_comment_and_one_third(tmp_path, run_main):
+    p = tmp_path / "base.toml"
+    code, _, _ = run_main("init", p)
+    assert code == 0
+    text = p.read_text(encoding="utf-8")
+    assert 'k_phi = "1515.04 kN/m^(n+2)"  # frictional modulus' in text
+    assert "0.3333333333333333" not in text
+    assert 'exit_ratio = "1/3" ' in text and 'okello_C = "1/3" ' in text
+    assert trackcalc.load_case(p).track.exit_ratio == 1.0 / 3.0  # the same float: exact
+
+
 @pytest.mark.parametrize("args, command", [
     (["fit-sinkage", "sinkage"], "fit-sinkage"),
     (["fit-shear", "shear-rubber"], "fit-shear"),

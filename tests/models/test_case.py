@@ -467,6 +467,39 @@ def test_case_replace_names_the_key_meant(case, name, message):
     assert message in str(info.value)
 
 
+@pytest.mark.parametrize("text, want", [("1/3", 1 / 3), ("2/3", 2 / 3), (" 1 / 3 ", 1 / 3),
+                                        ("-1/4", -0.25), ("0.5/2", 0.25), ("1,5/3", 0.5)])
+def test_a_dimensionless_value_may_be_a_plain_fraction(text, want):
+    # exact: "a/b" is float(a) / float(b), the one division the expression 1 / 3 is too
+    assert to_si(text, "dimensionless", "[track] exit_ratio") == want
+
+
+def test_a_fraction_over_zero_is_refused_by_name():
+    with pytest.raises(InputError, match=r"\[track\] exit_ratio = '1/0': a fraction's "
+                                         r"denominator must not be 0"):
+        to_si("1/0", "dimensionless", "[track] exit_ratio")
+
+
+def test_the_default_case_file_writes_one_third_and_reads_it_exactly(case):
+    raw = tomllib.loads(default_case_text())
+    # issue 17: trackcalc init wrote exit_ratio = 0.3333333333333333
+    assert raw["track"]["exit_ratio"] == raw["track"]["okello_C"] == "1/3"
+    # the default case's results do not change: the same float as the registry's 1.0 / 3.0
+    assert case.track.exit_ratio == case.track.okello_C == 1.0 / 3.0
+
+
+def test_the_default_case_files_comments_are_aligned_after_a_space():
+    # issue 17: k_phi = "1515.04 kN/m^(n+2)"# frictional modulus ..., no space before "#"
+    columns = set()
+    for line in default_case_text().splitlines():
+        if line.startswith("#") or "#" not in line or "=" not in line.split("#")[0]:
+            continue
+        code, _, _ = line.partition("#")
+        assert code.endswith("  "), line
+        columns.add(len(code))
+    assert len(columns) == 1, columns
+
+
 def test_a_huge_integer_beyond_pythons_digit_limit_is_refused_by_name(case):
     with pytest.raises(InputError, match=r"\[soil\] K = an integer of about 5001 digits is too "
                                          r"large"):

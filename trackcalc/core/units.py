@@ -142,7 +142,9 @@ def to_si(value, kind: str, name: str, n: float | None = None) -> float:
     value : float, int or str
         bare number (already SI; degrees for angles) or a string such as
         ``"2.69 kPa"``, ``"635 mm"``, ``"28 deg"``, ``"3 %"``,
-        ``"5.27 kN/m^1.7"`` or ``"5.27 kN/m^(n+1)"`` [-]
+        ``"5.27 kN/m^1.7"`` or ``"5.27 kN/m^(n+1)"``; a dimensionless value
+        may be a plain fraction, ``"1/3"`` (the number above divided by the
+        one below, as a float division gives it) [-]
     kind : str
         one of the keys of :data:`SI_UNITS` [-]
     name : str
@@ -160,7 +162,7 @@ def to_si(value, kind: str, name: str, n: float | None = None) -> float:
     ------
     InputError
         for a non-numeric value, an unknown unit or a unit of the wrong kind, a
-        whole number beyond the largest float.
+        whole number beyond the largest float, a fraction over 0.
 
     Examples
     --------
@@ -170,6 +172,8 @@ def to_si(value, kind: str, name: str, n: float | None = None) -> float:
     5270.0
     >>> to_si("3 %", "dimensionless", "internal_loss")
     0.03
+    >>> to_si("1/3", "dimensionless", "exit_ratio") == 1 / 3  # a plain fraction, exactly
+    True
     """
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
         raise InputError(f"{name} = {shown_value(value)} is not a number or a quantity string")
@@ -192,6 +196,12 @@ def to_si(value, kind: str, name: str, n: float | None = None) -> float:
         return parse_number(text)
     except ValueError:
         pass
+    if kind == "dimensionless" and (m := _FRACTION.fullmatch(text)):
+        top, bottom = parse_number(m.group(1)), parse_number(m.group(2))
+        if bottom == 0.0:
+            raise InputError(f"{name} = {shown_value(value)}: a fraction's denominator must not "
+                             "be 0")
+        return top / bottom  # "1/3" is 1.0 / 3.0, to the last digit
     if kind in ("bekker_kc", "bekker_kphi") and n is None:
         raise InputError(f"{name} = {shown_value(value)}: the unit needs the exponent n")
     if _TON.search(text):
@@ -220,6 +230,8 @@ MAX_QUANTITY_CHARS = 100
 #: A number as a record or a quantity writes it: ASCII digits, a point, an exponent.
 _PLAIN_NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?\Z", re.ASCII)
 _LOOSE_DIGITS = re.compile(r"\d_\d")
+#: A plain fraction of two numbers, ``"1/3"``, which a dimensionless value may be.
+_FRACTION = re.compile(r"([+-]?(?:\d+\.?\d*|\.\d+))\s*/\s*(\d+\.?\d*|\.\d+)", re.ASCII)
 
 
 #: A number written with one comma between digits, and nothing else of a number around it.
