@@ -404,3 +404,43 @@ def test_running_a_fit_tractions_toml_gives_the_case_toml_command(tmp_path, run_
     # the whole case that --case-toml wrote is a case
     code, _, err = run_main("run", whole, "--model", "uniform", "--slip", "0.2:0.2:1")
     assert code == 0, err
+
+
+def test_soils_lists_the_named_soils_and_writes_them(tmp_path, run_main):
+    from trackcalc.iotools.terrain import list_soils, named_soil
+
+    out = tmp_path / "soils.csv"
+    code, stdout, err = run_main("soils", "-o", out)
+    assert code == 0 and err == ""
+    lines = stdout.splitlines()
+    assert lines[1].split() == ["id", "name", "n", "k_c", "kN/m^(n+1)", "k_phi", "kN/m^(n+2)",
+                                "c", "kPa", "phi", "deg", "source"]
+    row = next(ln for ln in lines if ln.startswith("wong-sandy-loam-lll-15 "))
+    assert row.split()[-9:] == ["0.7", "5.27", "1515.04", "1.72", "29", "Wong", "(2008)",
+                                "Table", "2.3"]
+    assert lines[-1] == f"wrote {out}"
+    table = pd.read_csv(out, keep_default_na=False)
+    assert table["id"].tolist() == list_soils()
+    assert list(table.columns) == ["id", "name", "n", "k_c_kN/m^(n+1)", "k_phi_kN/m^(n+2)",
+                                   "c_kPa", "phi_deg", "source", "note"]
+    for _, r in table.iterrows():  # 15 significant digits: within 1e-14 of the SI values
+        s = named_soil(r["id"])
+        assert r["name"] == s["name"]
+        got = [r["n"], 1e3 * r["k_c_kN/m^(n+1)"], 1e3 * r["k_phi_kN/m^(n+2)"],
+               1e3 * r["c_kPa"], r["phi_deg"]]
+        np.testing.assert_allclose(got, [s[k] for k in ("n", "k_c", "k_phi", "c", "phi")],
+                                   rtol=1e-14)
+
+
+def test_soils_refuses_an_output_it_cannot_write(tmp_path, run_main):
+    code, stdout, err = run_main("soils", "-o", tmp_path / "soils.xlsx")
+    assert code == 2 and stdout == ""
+    assert "unknown output format '.xlsx'; use a .csv file" in err
+
+
+def test_an_unknown_named_soil_points_to_the_soils_command(case_file, run_main):
+    path = case_file([('name = "Table 4.1', 'from_soil = "wong-sandy-lom-lll-15"\nname = "T')])
+    code, _, err = run_main("run", path)
+    assert code == 2
+    assert "did you mean wong-sandy-loam-lll-15" in err
+    assert "see `trackcalc soils`" in err and "soildata" not in err

@@ -576,3 +576,9 @@ def test_key_hint_spells_keys_as_the_caller_does():
         "did you mean vehicle.weight? (weight belongs in [vehicle])")
     assert registry.key_hint("run", "slip_strat", ("slip_start", "slip_stop"), spell=spell) \
         == "did you mean run.slip_start or run.slip_stop?"
+
+
+def test_the_from_soil_description_names_the_soils_command():
+    # issue 17: it named only a Python function, once under a module path that is gone
+    text = spec("soil")["from_soil"].description
+    assert "`trackcalc soils`" in text and "trackcalc.iotools.terrain.list_soils()" in text

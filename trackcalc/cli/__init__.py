@@ -11,7 +11,8 @@ fitted ``[soil]`` table.  ``trackcalc compare CASE RECORDS`` sets models
 against measured traction records, ``trackcalc fit-traction CASE RECORDS
 --free K,c_a`` calibrates case keys to them (issue 11).  ``trackcalc
 sensitivity CASE --slip S`` ranks the inputs by how much they move a result,
-``trackcalc app`` opens the dashboard.
+``trackcalc soils`` lists the named soils of ``[soil] from_soil``, ``trackcalc app`` opens
+the dashboard.
 
 The package holds one module per sub-command, and this module, the parser
 and the dispatcher:
@@ -21,8 +22,8 @@ and the dispatcher:
 - :mod:`.__main__`: ``python -m trackcalc.cli``;
 - :mod:`.run` (``run``), :mod:`.init` (``init``), :mod:`.fits`
   (``fit-sinkage``, ``fit-shear``), :mod:`.traction` (``compare``,
-  ``fit-traction``), :mod:`.sensitivity` (``sensitivity``), :mod:`.app`
-  (``app``);
+  ``fit-traction``), :mod:`.sensitivity` (``sensitivity``), :mod:`.soils`
+  (``soils``), :mod:`.app` (``app``);
 - :mod:`.figures` (the pictures of ``-o OUT.png``), :mod:`.common` (what
   several sub-commands share: ``--model``, the case argument, the ``-o``
   targets), :mod:`.console` (printing that survives a closed pipe).
@@ -176,6 +177,11 @@ def build_parser() -> argparse.ArgumentParser:
                    help="write OUT.csv (one row per key: swings and indices), OUT.xlsx (the "
                         "same and the notes) or OUT.png/.pdf/.svg (tornado chart and Sobol "
                         "indices); may be repeated")
+    p = sub.add_parser("soils", help="list the named soils of [soil] from_soil (id, name, "
+                       "n, k_c, k_phi, c, phi, source)")
+    p.add_argument("-o", "--output", action="append", metavar="OUT",
+                   help="write the list to OUT.csv (values in the units of its column names); "
+                        "may be repeated")
     p = sub.add_parser("app", help="open the dashboard in the browser (needs the app extra)")
     p.add_argument("case", nargs="?",
                    help="TOML case file or workbook to open with (default: the built-in case)")
@@ -245,6 +251,8 @@ def _command(name: str):
         from .traction import cmd_fit_traction as command
     elif name == "sensitivity":
         from .sensitivity import cmd_sensitivity as command
+    elif name == "soils":
+        from .soils import cmd_soils as command
     elif name == "app":
         from .app import cmd_app as command
     else:  # pragma: no cover - the parser knows no other

@@ -358,8 +358,9 @@ PARAMETERS: tuple[Parameter, ...] = (
     _P("soil", "source", "", "str", "where the values come from", "",
        label="source of the soil values", source="case file", **_TEXT),
     _P("soil", "from_soil", "", "str",
-       "id of a named soil (trackcalc.iotools.terrain.list_soils(), data/README.md): its n, k_c, "
-       "k_phi, c, phi, name and source fill the keys this table does not give", "",
+       "id of a named soil (see `trackcalc soils`, or trackcalc.iotools.terrain.list_soils(); "
+       "data/README.md): its n, k_c, k_phi, c, phi, name and source fill the keys this table "
+       "does not give", "",
        label="named soil", source="data/README.md (named soils)", **_TEXT),
     # the value is in percent already (25 means 25 %): one display unit is one unit of it
     _P("soil", "table_4_1_water_content", "w", "dimensionless",

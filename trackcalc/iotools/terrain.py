@@ -119,7 +119,8 @@ def named_soil(soil_id: str) -> dict:
         near = difflib.get_close_matches(str(soil_id), list(terrains), n=3)
         hint = f"; did you mean {', '.join(near)}?" if near else ""
         raise InputError(f"no named soil {soil_id!r} in trackcalc/data/terrain_values.csv"
-                         f"{hint} (trackcalc.iotools.terrain.list_soils() lists {len(terrains)})")
+                         f"{hint} (see `trackcalc soils`, which lists the {len(terrains)}; in "
+                         "Python trackcalc.iotools.terrain.list_soils())")
     t = terrains[soil_id]
     wc = f" {t['water_content']:g} %" if t["water_content"] is not None else ""
     source = f"n, k_c, k_phi, c, phi: {t['source']} ({soil_id})"
