@@ -352,3 +352,95 @@ def test_a_weight_in_tonnes_on_the_command_line(case_file, capsys):
     path = case_file([('weight = "24 kN"', 'weight = "2.4 t"')])
     assert main(["run", str(path), "--model", "uniform", "--slip", "0.2:0.2:1"]) == 0
     assert "vehicle 23.536 kN on 2 tracks" in capsys.readouterr().out  # 2.4 t x 9.80665 m/s²
+
+
+# --------------------------------------------------------------------------- issue 17
+
+
+def test_init_writes_a_space_before_every_comment_and_one_third(tmp_path, run_main):
+    p = tmp_path / "base.toml"
+    code, _, _ = run_main("init", p)
+    assert code == 0
+    text = p.read_text(encoding="utf-8")
+    assert 'k_phi = "1515.04 kN/m^(n+2)"  # frictional modulus' in text
+    assert "0.3333333333333333" not in text
+    assert 'exit_ratio = "1/3" ' in text and 'okello_C = "1/3" ' in text
+    assert trackcalc.load_case(p).track.exit_ratio == 1.0 / 3.0  # the same float: exact
+
+
+@pytest.mark.parametrize("args, command", [
+    (["fit-sinkage", "sinkage"], "fit-sinkage"),
+    (["fit-shear", "shear-rubber"], "fit-shear"),
+    (["fit-shear", "shear-steel", "--surface", "steel"], "fit-shear"),
+])
+def test_running_a_fits_toml_says_what_it_is(tmp_path, run_main, args, command):
+    from trackcalc.iotools.datafiles import sample_records
+
+    out = tmp_path / "calibrated.toml"
+    code, _, _ = run_main(args[0], sample_records(args[1]), *args[2:], "--toml", out)
+    assert code == 0
+    code, stdout, err = run_main("run", out)
+    assert code == 2 and stdout == ""
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert lines[0].startswith(f"trackcalc: error: {out}: the [soil] values that trackcalc "
+                               f"{command} --toml fitted (from ")
+    assert "not a whole case: paste its [soil] lines into a case file's [soil] table" in lines[0]
+
+
+def test_running_a_fit_tractions_toml_gives_the_case_toml_command(tmp_path, run_main):
+    from trackcalc.iotools.datafiles import data_file, sample_records
+
+    keys, whole = tmp_path / "keys.toml", tmp_path / "whole.toml"
+    code, _, _ = run_main("fit-traction", data_file("default_case.toml"),
+                          sample_records("traction"), "--free", "K", "--toml", keys,
+                          "--case-toml", whole)
+    assert code == 0
+    code, _, err = run_main("run", keys, "--model", "uniform", "--slip", "0.2:0.2:1")
+    assert code == 2
+    assert "the values soil.K that trackcalc fit-traction --toml calibrated (to " in err
+    assert ("--free K --case-toml calibrated.toml  or paste each table's lines into the same "
+            "table of a case file") in err
+    # the whole case that --case-toml wrote is a case
+    code, _, err = run_main("run", whole, "--model", "uniform", "--slip", "0.2:0.2:1")
+    assert code == 0, err
+
+
+def test_soils_lists_the_named_soils_and_writes_them(tmp_path, run_main):
+    from trackcalc.iotools.terrain import list_soils, named_soil
+
+    out = tmp_path / "soils.csv"
+    code, stdout, err = run_main("soils", "-o", out)
+    assert code == 0 and err == ""
+    lines = stdout.splitlines()
+    assert lines[1].split() == ["id", "name", "n", "k_c", "kN/m^(n+1)", "k_phi", "kN/m^(n+2)",
+                                "c", "kPa", "phi", "deg", "source"]
+    row = next(ln for ln in lines if ln.startswith("wong-sandy-loam-lll-15 "))
+    assert row.split()[-9:] == ["0.7", "5.27", "1515.04", "1.72", "29", "Wong", "(2008)",
+                                "Table", "2.3"]
+    assert lines[-1] == f"wrote {out}"
+    table = pd.read_csv(out, keep_default_na=False)
+    assert table["id"].tolist() == list_soils()
+    assert list(table.columns) == ["id", "name", "n", "k_c_kN/m^(n+1)", "k_phi_kN/m^(n+2)",
+                                   "c_kPa", "phi_deg", "source", "note"]
+    for _, r in table.iterrows():  # 15 significant digits: within 1e-14 of the SI values
+        s = named_soil(r["id"])
+        assert r["name"] == s["name"]
+        got = [r["n"], 1e3 * r["k_c_kN/m^(n+1)"], 1e3 * r["k_phi_kN/m^(n+2)"],
+               1e3 * r["c_kPa"], r["phi_deg"]]
+        np.testing.assert_allclose(got, [s[k] for k in ("n", "k_c", "k_phi", "c", "phi")],
+                                   rtol=1e-14)
+
+
+def test_soils_refuses_an_output_it_cannot_write(tmp_path, run_main):
+    code, stdout, err = run_main("soils", "-o", tmp_path / "soils.xlsx")
+    assert code == 2 and stdout == ""
+    assert "unknown output format '.xlsx'; use a .csv file" in err
+
+
+def test_an_unknown_named_soil_points_to_the_soils_command(case_file, run_main):
+    path = case_file([('name = "Table 4.1', 'from_soil = "wong-sandy-lom-lll-15"\nname = "T')])
+    code, _, err = run_main("run", path)
+    assert code == 2
+    assert "did you mean wong-sandy-loam-lll-15" in err
+    assert "see `trackcalc soils`" in err and "soildata" not in err

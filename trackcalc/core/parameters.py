@@ -11,18 +11,19 @@ fit tables show, and where the quantity comes from in the chapter.
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import math
 import numbers
 from dataclasses import dataclass
 from typing import Any
 
-from .errors import InputError
+from .errors import InputError, shown_value
 from .units import SI_UNITS, parse_number, to_si
 
 __all__ = ["Parameter", "PARAMETERS", "FIT_QUANTITIES", "MODEL_NAMES", "FLAT_MODELS",
            "WHEELED_MODELS", "SINKAGE_MODES",
            "EXIT_RULES", "SHEAR_LAWS", "INTERNAL_RESISTANCE_RULES", "spec", "parameter", "by_key",
-           "display_unit"]
+           "display_unit", "CASE_TABLES", "key_hint"]
 
 #: The flat track models: a pressure distribution over a flat contact of length L.
 FLAT_MODELS = ("uniform", "trapezoidal")
@@ -282,8 +283,11 @@ class Parameter:
         if isinstance(v, numbers.Integral) and not isinstance(v, bool):
             v = int(v)  # numpy integers too (numpy's bool is no Integral)
             if abs(v) > _LARGEST_WHOLE:  # a float cannot hold it (beyond 1e308 not at all)
-                digits = len(str(abs(v)))
-                raise InputError(f"{label} = {str(v)[:8]}... ({digits} digits) is too large: "
+                try:
+                    shown = f"{str(v)[:8]}... ({len(str(abs(v)))} digits)"
+                except ValueError:  # beyond Python's limit of digits in a conversion to text
+                    shown = shown_value(v)
+                raise InputError(f"{label} = {shown} is too large: "
                                  f"valid range {p.range_text()} {p.unit}".rstrip())
         elif isinstance(v, numbers.Real) and not isinstance(v, (bool, float)):
             v = float(v)  # numpy floats
@@ -356,8 +360,9 @@ PARAMETERS: tuple[Parameter, ...] = (
     _P("soil", "source", "", "str", "where the values come from", "",
        label="source of the soil values", source="case file", **_TEXT),
     _P("soil", "from_soil", "", "str",
-       "id of a named soil (trackcalc.iotools.terrain.list_soils(), data/README.md): its n, k_c, "
-       "k_phi, c, phi, name and source fill the keys this table does not give", "",
+       "id of a named soil (see `trackcalc soils`, or trackcalc.iotools.terrain.list_soils(); "
+       "data/README.md): its n, k_c, k_phi, c, phi, name and source fill the keys this table "
+       "does not give", "",
        label="named soil", source="data/README.md (named soils)", **_TEXT),
     # the value is in percent already (25 means 25 %): one display unit is one unit of it
     _P("soil", "table_4_1_water_content", "w", "dimensionless",
@@ -547,6 +552,84 @@ def by_key(key: str) -> Parameter:
         raise KeyError(f"no parameter {key!r} in the registry") from None
 
 
+#: The tables of a case file whose keys the registry describes.
+CASE_TABLES = ("soil", "vehicle", "track")
+
+
+def _near(name: str, candidates) -> list[str]:
+    """The candidates ``name`` is most likely a misspelling of: the same letters in another
+    case first, then :func:`difflib.get_close_matches` on lower case (best first)."""
+    candidates = list(candidates)
+    low = {}
+    for c in candidates:
+        low.setdefault(c.lower(), c)
+    same = [c for c in candidates if c.lower() == name.lower() and c != name]
+    if same:
+        return same
+    return [low[m] for m in difflib.get_close_matches(name.lower(), list(low), n=2)]
+
+
+def key_hint(table: str, key: str, known=None, spell=None) -> str:
+    """What a key unknown in ``table`` most likely meant, as a phrase for its error message.
+
+    Parameters
+    ----------
+    table : str
+        the table the key was found in, e.g. ``"track"`` [-]
+    key : str
+        the unknown key, as written [-]
+    known : sequence of str, optional
+        the keys of ``table``; default the registry's (:func:`spec`) [-]
+    spell : callable, optional
+        ``spell(table, key)``: how the caller's user writes a key, e.g.
+        ``lambda t, k: f"{t}__{k}"`` for :meth:`Case.replace
+        <trackcalc.models.case.Case.replace>`; default a case file's ``k`` (same
+        table) or ``[t] k`` [-]
+
+    Returns
+    -------
+    str
+        ``"did you mean pretension?"``, ``"weight belongs in [vehicle]"`` (a key
+        of another table of the registry, spelt exactly), or ``""`` when no key
+        is near [-]
+
+    Examples
+    --------
+    >>> key_hint("track", "pretention")
+    'did you mean pretension?'
+    >>> key_hint("soil", "weight")
+    'weight belongs in [vehicle]'
+    >>> key_hint("soil", "k"), key_hint("soil", "pretension_kN")
+    ('did you mean K?', 'did you mean [track] pretension?')
+    >>> key_hint("soil", "weight", spell=lambda t, k: f"{t}__{k}")
+    'did you mean vehicle__weight? (weight belongs in [vehicle])'
+    >>> key_hint("soil", "bogus")
+    ''
+    """
+    key = str(key)
+    own = list(spec(table)) if known is None else list(known)
+    others = [t for t in CASE_TABLES if t != table]
+    custom = spell is not None
+    spell = spell or (lambda t, k: k if t == table else f"[{t}] {k}")
+    for t in others:  # a key of another table, spelt exactly
+        if key in _BY_TABLE_KEY_CASE.get(t, ()):
+            if custom:
+                return f"did you mean {spell(t, key)}? ({key} belongs in [{t}])"
+            return f"{key} belongs in [{t}]"
+    found = [(table, k) for k in _near(key, own)]
+    if not found:
+        for t in others:
+            found += [(t, k) for k in _near(key, _BY_TABLE_KEY_CASE[t])]
+        if len(found) > 1:  # the nearest of all tables, or several equally near
+            ratio = {f: difflib.SequenceMatcher(None, key.lower(), f[1].lower()).ratio()
+                     for f in found}
+            best = max(ratio.values())
+            found = [f for f in found if ratio[f] == best]
+    if not found:
+        return ""
+    return "did you mean " + " or ".join(spell(t, k) for t, k in found) + "?"
+
+
 def display_unit(name, unit):
     """Display unit and SI value of one display unit of a quantity, from the registry.
 
@@ -583,3 +666,4 @@ def display_unit(name, unit):
 
 _BY_TABLE_KEY = {(p.table, p.key): p for p in PARAMETERS + FIT_QUANTITIES}
 _BY_KEY = {p.key: p for p in PARAMETERS + FIT_QUANTITIES}
+_BY_TABLE_KEY_CASE = {t: tuple(p.key for p in PARAMETERS if p.table == t) for t in CASE_TABLES}
