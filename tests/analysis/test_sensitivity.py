@@ -22,12 +22,16 @@ import pytest
 import trackcalc
 from trackcalc.analysis.sensitivity import (
     DEFAULT_STEP,
+    DRIVE_KEYS,
     INTERVAL_Z,
     SensitivityWarning,
+    interaction_notes,
     one_at_a_time,
     result_unit,
     sensitivity_inputs,
     sobol_indices,
+    step_text,
+    study_notes,
 )
 from trackcalc.core.errors import InputError
 from trackcalc.models.case import Uncertainty
@@ -143,12 +147,20 @@ def test_inputs_mix_case_sd_and_ten_percent(module_case):
     assert ins[1].sd == pytest.approx(DEFAULT_STEP * module_case.soil.c_a / INTERVAL_Z, rel=1e-15)
 
 
-def test_inputs_default_to_the_soil_keys(module_case):
+def test_inputs_default_to_the_soil_and_drive_keys(module_case):
     names = [i.name for i in sensitivity_inputs(module_case)]
-    assert names == ["soil.c_a", "soil.delta", "soil.K", "soil.n", "soil.k_c", "soil.k_phi"]
+    assert names == ["soil.c_a", "soil.delta", "soil.K", "soil.n", "soil.k_c", "soil.k_phi",
+                     *DRIVE_KEYS]
+    assert DRIVE_KEYS == ("track.pretension", "track.drive_friction", "track.wrap_angle")
     soil_law = dataclasses.replace(module_case,
                                    track=dataclasses.replace(module_case.track, shear="soil"))
     assert [i.name for i in sensitivity_inputs(soil_law)][:2] == ["soil.c", "soil.phi"]
+    # no pretension has no 10 % step: left out of the defaults, not refused
+    slack = module_case.replace(track__pretension=0.0)
+    assert "track.pretension" not in [i.name for i in sensitivity_inputs(slack)]
+    # a case with uncertainty: its own keys, as before
+    c = with_uncertainty(module_case, {"soil.K": 0.002})
+    assert [i.name for i in sensitivity_inputs(c)] == ["soil.K"]
 
 
 @pytest.mark.parametrize("names, match", [
@@ -278,3 +290,95 @@ def test_sobol_failed_sets_are_an_error(module_case):
 def test_result_unit():
     assert result_unit("tractive_effort_N") == ("kN", 1e3)
     assert result_unit("net_traction_ratio") == ("-", 1.0)
+
+
+# --- the drive's limit, the step's label, interactions (issue 17) ----------------------------
+
+def drive_limit(case):
+    """The friction drive's limit of the vehicle, T_0 (e^(mu theta) - 1) n_t (eq. 4.32) [N]."""
+    t = case.track
+    return case.vehicle.tracks * t.pretension * np.expm1(t.drive_friction * np.radians(
+        t.wrap_angle))
+
+
+@pytest.fixture(scope="module")
+def at_the_limit(module_case):
+    """The uniform model at slip 0.2 with the drive's limit 2 % below the soil's thrust, c_a
+    and the pretension uncertain by about 1.5 % of the thrust each: one sd of c_a leaves the
+    thrust above the limit (no swing), while over the samples the limit rises above the soil's
+    thrust often enough for c_a to count (an interaction)."""
+    soil = float(trackcalc.sweep(module_case, "uniform", [0.2])["soil_thrust_N"].iloc[0])
+    per_newton = drive_limit(module_case) / module_case.track.pretension
+    case = module_case.replace(track__pretension=soil / 1.02 / per_newton)
+    length, k = case.track.contact_length, case.soil.K
+    lam = 0.2 * length / k
+    area_g = case.vehicle.tracks * case.track.width * length * (1 - (1 - np.exp(-lam)) / lam)
+    return with_uncertainty(case, {"soil.c_a": 0.015 * soil / area_g,
+                                   "track.pretension": 0.015 * case.track.pretension})
+
+
+def test_oat_says_where_the_drive_limits_the_thrust(module_case):
+    case = module_case.replace(track__pretension="1.8 kN")
+    oat = one_at_a_time(case, "uniform", [0.02, 0.2])
+    # at 2 % slip the soil gives less than the drive's limit, at 20 % more
+    assert oat.drive_limited.tolist() == [False, True]
+    np.testing.assert_allclose(oat.tractive_effort[1], drive_limit(case), rtol=1e-12)
+    assert oat.soil_thrust[1] > oat.tractive_effort[1]
+    t = oat.table[oat.table["slip"] == 0.2].set_index("name")
+    assert t["drive_limited"].all()
+    # both steps of the shear keys leave the soil's thrust above the limit: min() returns the
+    # same limit on both sides, the resistances do not depend on them: an exact zero
+    for key in ("soil.c_a", "soil.delta", "soil.K"):
+        assert t.loc[key, "swing"] == 0.0, key
+    assert t.loc["track.pretension", "swing"] > 1e3  # the drive's keys move it
+    notes = [n for n in oat.notes if "drive limits the thrust" in n]
+    assert len(notes) == 1 and notes[0].startswith("at slip 0.2 the drive limits the thrust")
+    assert "the soil's keys cannot move it" in notes[0]
+    assert "soil.c_a, soil.delta, soil.K swing 0 for that reason" in notes[0]
+    assert "drive limits the thrust" in oat.summary()
+
+
+def test_drive_note_without_the_drive_keys_says_how_to_see_them(module_case):
+    case = module_case.replace(track__pretension="1.8 kN")
+    oat = one_at_a_time(case, "uniform", 0.2, names="c_a, K")
+    (note,) = [n for n in oat.notes if "drive limits" in n]
+    assert "study track.pretension, track.drive_friction, track.wrap_angle" in note
+    assert not any("drive limits" in n for n in
+                   one_at_a_time(module_case, "uniform", 0.2, names="c_a").notes)
+
+
+def test_ten_percent_is_said_with_the_keys_moved(module_case):
+    oat = one_at_a_time(module_case, "uniform", 0.2)
+    assert oat.step == "±10 %"
+    assert oat.notes[0].startswith("the case gives no sd: each key moved by -10 % and +10 %")
+    assert oat.notes[0].endswith("keys moved: " + ", ".join(i.name for i in
+                                                           sensitivity_inputs(module_case)))
+    mixed = one_at_a_time(with_uncertainty(module_case, {"soil.K": 0.002}), "uniform", 0.2,
+                          names="K, c_a")
+    assert mixed.step == "±1 sd or ±10 %"
+    assert mixed.notes[0].endswith("(+-10 %: soil.c_a)")
+    s = sobol_indices(module_case, "uniform", 0.2, names="K, c_a", n=8)
+    assert s.notes[0].startswith("the case gives no sd: each key normal with sd = 10 %")
+    assert step_text(["case sd"]) == "±1 sd" and step_text(["10 % of value"], "+") == "+10 %"
+
+
+def test_a_zero_swing_with_a_large_total_index_is_explained(at_the_limit):
+    oat = one_at_a_time(at_the_limit, "uniform", 0.2)
+    s = sobol_indices(at_the_limit, "uniform", 0.2, n=256)
+    t = oat.table.set_index("name")
+    assert oat.drive_limited[0] and t.loc["soil.c_a", "swing"] == 0.0  # see test above
+    st = s.table.set_index("name")
+    # n = 256: ST of c_a near 0.13, its bootstrap interval [0.08, 0.19] clear of 0
+    assert st.loc["soil.c_a", "ST"] > 0.05 and st.loc["soil.c_a", "ST_lo"] > 0.0
+    (note,) = interaction_notes(oat, s)
+    assert note.startswith("soil.c_a at slip 0.2: a swing of 0 kN one at a time but a total "
+                           "Sobol index of 0.1")
+    assert "interaction: here the drive's limit decides" in note and "nonlinearity" in note
+    assert study_notes(oat, s)[-1] == note
+
+
+def test_no_interaction_note_where_the_swings_show_the_keys(linear):
+    c, _, s = linear
+    oat = one_at_a_time(c, "uniform", SLIP, result="tractive_effort_N")
+    assert interaction_notes(oat, s) == []
+    assert study_notes(oat, s) == list(oat.notes) + list(s.notes)

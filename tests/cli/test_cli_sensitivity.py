@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import contextlib
+import io
+
 import numpy as np
 import openpyxl
 import pandas as pd
@@ -9,6 +12,7 @@ import pytest
 
 from trackcalc import default_case
 from trackcalc.analysis.sensitivity import one_at_a_time, sobol_indices
+from trackcalc.cli import main
 from trackcalc.cli import sensitivity as cli_sensitivity
 from trackcalc.iotools.casefile import default_case_text
 
@@ -24,7 +28,7 @@ def test_prints_both_tables_in_display_units(case_file, run_main):
     code, out, err = run_main("sensitivity", case_file, "--slip", "0.2", "--model", "uniform",
                               "--keys", "soil.K,soil.c_a", "--samples", "64")
     assert code == 0, err
-    assert "the case gives no uncertainty: every key moved by +-10 %" in out
+    assert "the case gives no uncertainty: soil.K, soil.c_a each moved by -10 % and +10 %" in out
     assert "one at a time, uniform model, drawbar_pull_N at slip 0.2: 15.12 kN" in out
     assert "Sobol indices, uniform model" in out and "64 x 4 = 256 evaluations" in out
     oat = one_at_a_time(default_case(), "uniform", 0.2, names="K, c_a")
@@ -38,15 +42,110 @@ def test_writes_csv_xlsx_png(case_file, tmp_path, run_main):
                               "--keys", "K,c_a,delta", "--samples", "32", "--seed", "4",
                               "-o", csv, "-o", xlsx, "-o", png)
     assert code == 0, err
-    table = pd.read_csv(csv)
+    table = pd.read_csv(csv, comment="#")
     s = sobol_indices(default_case(), "uniform", 0.3, names="K,c_a,delta", n=32, seed=4)
     got = table.set_index("name")["ST"]
     want = s.table.set_index("name")["ST"]
     np.testing.assert_allclose(got[want.index], want, rtol=1e-9)  # written with 10 digits
     assert list(table["swing"]) == sorted(table["swing"], reverse=True)
     book = openpyxl.load_workbook(xlsx)
-    assert book.sheetnames == ["Sensitivity", "Notes"]
+    assert book.sheetnames == ["Sensitivity"]
     assert png.stat().st_size > 1000 and png.read_bytes()[:4] == b"\x89PNG"
+
+
+@pytest.fixture(scope="module")
+def written(case_file, tmp_path_factory):
+    """The default case without uncertainty, every key, uniform model: CSV and xlsx, once."""
+    out = tmp_path_factory.mktemp("sens")
+    csv, xlsx = out / "s.csv", out / "s.xlsx"
+    stdout, stderr = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(stdout), contextlib.redirect_stderr(stderr):
+        code = main(["sensitivity", str(case_file), "--slip", "0.2", "--model", "uniform",
+                     "--samples", "16", "-o", str(csv), "-o", str(xlsx)])
+    assert code == 0, stderr.getvalue()
+    return csv, xlsx, stdout.getvalue()
+
+
+def test_csv_has_display_values_beside_display_units(written):
+    csv, _, _ = written
+    oat = one_at_a_time(default_case(), "uniform", 0.2)
+    t = pd.read_csv(csv, comment="#").set_index("name")
+    # each key's values in the unit beside them: K 25 mm, k_phi 1515.04 kN/m^(n+2), not SI
+    want = {"soil.K": ("mm", 25.0), "soil.c_a": ("kPa", 2.69), "soil.k_phi": ("kN/m^(n+2)",
+            1515.04), "soil.k_c": ("kN/m^(n+1)", 5.27), "track.pretension": ("kN", 2.5),
+            "soil.delta": ("deg", 29.9)}
+    for key, (unit, value) in want.items():
+        assert t.loc[key, "unit"] == unit, key
+        assert t.loc[key, "value"] == pytest.approx(value, rel=1e-9), key  # 10 digits
+        assert t.loc[key, "step"] == pytest.approx(0.1 * value, rel=1e-9), key
+    assert set(t["result_unit"]) == {"kN"}
+    r = oat.table.set_index("name")
+    np.testing.assert_allclose(t.loc[r.index, "swing"], r["swing"] / 1e3, rtol=1e-9)
+    np.testing.assert_allclose(t.loc[r.index, "low_change"],
+                               (r["low_result"] - r["base_result"]) / 1e3, rtol=1e-8,
+                               atol=1e-12)
+    head = [ln for ln in csv.read_text(encoding="utf-8").splitlines() if ln.startswith("#")]
+    text = "\n".join(head)
+    for part in ("# case: ", "case.toml", "# model: uniform", "# slip: 20 %",
+                 "# keys moved: soil.c_a, soil.delta, soil.K, soil.n, soil.k_c, soil.k_phi, "
+                 "track.pretension, track.drive_friction, track.wrap_angle: -10 % and +10 %",
+                 "# Sobol indices: 16 × 11 = 176 evaluations, seed 0",
+                 "# note: the case gives no sd"):
+        assert part in text, part
+
+
+def test_xlsx_is_a_formatted_sheet_with_a_native_tornado(written):
+    from openpyxl.chart import BarChart
+
+    _, xlsx, _ = written
+    ws = openpyxl.load_workbook(xlsx)["Sensitivity"]
+    cells = {c.value: c for row in ws.iter_rows() for c in row if isinstance(c.value, str)}
+    assert "case.toml" in "".join(cells) and "keys moved" in cells and "notes" in cells
+    header = cells["key"].row
+    heads = [ws.cell(header, j).value for j in range(1, ws.max_column + 1)]
+    assert heads[:4] == ["key", "what", "unit", "value"]
+    assert "change at −step [kN]" in heads and "swing [kN]" in heads and "ST" in heads
+    col = {h: j for j, h in enumerate(heads, start=1)}
+    rows = {ws.cell(r, 1).value: r for r in range(header + 1, header + 10)}
+    assert ws.cell(rows["soil.K"], col["unit"]).value == "mm"
+    assert ws.cell(rows["soil.K"], col["value"]).value == pytest.approx(25.0, rel=1e-12)
+    assert ws.cell(rows["soil.K"], col["swing [kN]"]).number_format == "#,##0.000"
+    assert ws.column_dimensions["B"].width >= 20
+    # print setup: A4 landscape, one page wide, a print area
+    assert ws.page_setup.orientation == "landscape" and ws.page_setup.fitToWidth == 1
+    assert ws.print_area and ws.sheet_properties.pageSetUpPr.fitToPage
+    charts = ws._charts
+    assert len(charts) == 2 and all(isinstance(ch, BarChart) for ch in charts)
+    tornado = charts[0]
+    assert tornado.type == "bar" and len(tornado.series) == 2
+    refs = [s.val.numRef.f for s in tornado.series]
+    letters = [openpyxl.utils.get_column_letter(col[h]) for h in ("change at −step [kN]",
+                                                                    "change at +step [kN]")]
+    assert [r.split("!")[1].split(":")[0].strip("$")[0] for r in refs] == letters
+    assert [s.tx.v for s in tornado.series] == ["key at −10 %", "key at +10 %"]
+    assert "±10 %" in tornado.title.tx.rich.p[0].r[0].t
+
+
+def test_no_uncertainty_lists_the_keys_moved(written):
+    _, _, out = written
+    assert ("the case gives no uncertainty: soil.c_a, soil.delta, soil.K, soil.n, soil.k_c, "
+            "soil.k_phi, track.pretension, track.drive_friction, track.wrap_angle each moved "
+            "by -10 % and +10 % of its value") in out
+
+
+def test_the_drive_limit_is_said(tmp_path, run_main):
+    text = default_case_text().replace('pretension = "2.5 kN"', 'pretension = "1.8 kN"')
+    path = tmp_path / "limited.toml"
+    path.write_text(text, encoding="utf-8")
+    code, out, err = run_main("sensitivity", path, "--slip", "0.2", "--model", "uniform",
+                              "--samples", "0", "-o", tmp_path / "s.xlsx")
+    assert code == 0, err
+    assert "at slip 0.2 the drive limits the thrust" in out
+    assert "soil.c_a, soil.delta, soil.K swing 0 for that reason" in out
+    ws = openpyxl.load_workbook(tmp_path / "s.xlsx")["Sensitivity"]
+    texts = [c.value for row in ws.iter_rows() for c in row if isinstance(c.value, str)]
+    assert any("the drive limits the thrust at this slip: the soil's keys cannot move it" in t
+               for t in texts)
 
 
 def test_samples_zero_is_one_at_a_time_only(case_file, run_main):

@@ -87,3 +87,37 @@ def test_plots_save(oat, indices, tmp_path):
     plot_sobol(indices, ax=axes[1])
     fig.savefig(tmp_path / "s.png", dpi=60)
     assert (tmp_path / "s.png").stat().st_size > 1000
+
+
+def test_titles_say_how_the_keys_were_moved(oat, indices):
+    _, ax, _ = plot_tornado(oat, slip=0.2)  # the case's sds, and internal_loss without one
+    assert "±1 sd or ±10 %" in ax.get_title()
+    plain = trackcalc.default_case()  # no uncertainty at all: +-10 % of every value
+    ten = one_at_a_time(plain, "uniform", 0.2, names="K, c_a")
+    _, ax, _ = plot_tornado(ten)
+    assert "one key at a time, ±10 %" in ax.get_title() and "sd" not in ax.get_title()
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert labels == ["key at −10 % (left value)", "key at +10 % (right value)"]
+    sd_only = one_at_a_time(oat_case_with_sds(), "uniform", 0.2)
+    _, ax, _ = plot_tornado(sd_only)
+    assert "one key at a time, ±1 sd\n" in ax.get_title()
+    s = sobol_indices(plain, "uniform", 0.2, names="K, c_a", n=8)
+    _, ax, _ = plot_sobol(s)
+    title = ax.get_title()
+    assert "95 % intervals" in title
+    assert "each key's sd = 10 % of its value / 1.96 (±10 % as a 95 % interval)" in title
+
+
+def oat_case_with_sds():
+    return dataclasses.replace(trackcalc.default_case(), uncertainty=Uncertainty(
+        ("soil.c_a", "soil.K"), (300.0, 0.003), ((1.0, 0.0), (0.0, 1.0))))
+
+
+def test_tornado_says_where_the_drive_limits_the_thrust():
+    case = trackcalc.default_case().replace(track__pretension="1.8 kN")
+    _, ax, _ = plot_tornado(one_at_a_time(case, "uniform", 0.2, names="c_a, pretension"))
+    assert any("the drive limits the thrust at this slip: the soil's keys cannot move it"
+               in t.get_text() for t in ax.texts)
+    _, ax, _ = plot_tornado(one_at_a_time(trackcalc.default_case(), "uniform", 0.2,
+                                          names="c_a"))
+    assert not any("drive limits" in t.get_text() for t in ax.texts)

@@ -23,8 +23,11 @@ any key of a case that gives none, is moved by :data:`DEFAULT_STEP` (10 %)
 of its value; for the Sobol indices that step is read as a 95 % normal
 interval, a standard deviation of ``0.1 |value| / 1.96``.  Each row of the
 results says which it used.  A case without uncertainty and no names given
-studies the soil: the two keys of its shear law (``c_a``, ``delta`` or
-``c``, ``phi``), ``K``, ``n``, ``k_c``, ``k_phi``.
+studies the soil and the drive: the two keys of its shear law (``c_a``,
+``delta`` or ``c``, ``phi``), ``K``, ``n``, ``k_c``, ``k_phi``, and the
+friction drive's ``pretension``, ``drive_friction`` and ``wrap_angle``
+(:data:`DRIVE_KEYS`), which alone move the thrust where the drive limits it
+(eq. 4.32): there a soil key's swing is zero, and the study says why.
 
 The distributions are normal, truncated to each key's valid range (the
 parameter registry's), as :mod:`trackcalc.analysis.sampling` truncates;
@@ -97,8 +100,9 @@ from .calibrate import free_parameter
 
 __all__ = ["SensitivityWarning", "SensitivityInput", "OneAtATime", "SobolIndices",
            "sensitivity_inputs", "one_at_a_time", "sobol_indices", "sensitivity_table",
-           "result_unit",
-           "DEFAULT_STEP", "INTERVAL_Z", "CONFIDENCE", "BOOTSTRAP_RESAMPLES"]
+           "result_unit", "step_text", "study_notes", "interaction_notes",
+           "DEFAULT_STEP", "INTERVAL_Z", "CONFIDENCE", "BOOTSTRAP_RESAMPLES", "DRIVE_KEYS",
+           "CASE_SD", "TEN_PERCENT"]
 
 #: The step of a key without a standard deviation, a fraction of its value [-].
 DEFAULT_STEP = 0.10
@@ -111,6 +115,20 @@ CONFIDENCE = 0.95
 
 #: Bootstrap resamples of the Sobol intervals [-].
 BOOTSTRAP_RESAMPLES = 999
+
+#: The friction drive's keys (eq. 4.32), studied with the soil's when the case gives no
+#: uncertainty: where the drive limits the thrust, only they (and the resistances) move it.
+DRIVE_KEYS = ("track.pretension", "track.drive_friction", "track.wrap_angle")
+
+#: The ``source`` of a key's step: the case's sd, or :data:`DEFAULT_STEP` of its value.
+CASE_SD = "case sd"
+TEN_PERCENT = f"{100 * DEFAULT_STEP:g} % of value"
+
+#: A swing below this share of the largest at its slip counts as none (the notes) [-].
+_NO_SWING = 1e-3
+
+#: A total Sobol index this large (its interval clear of 0) is a large one (the notes) [-].
+_LARGE_ST = 0.05
 
 
 class SensitivityWarning(UserWarning):
@@ -151,7 +169,35 @@ def result_unit(result: str) -> tuple[str, float]:
 
 def _default_names(case: Case) -> list[str]:
     shear = case.shear_law.keys
-    return [f"soil.{k}" for k in (*shear, "K", "n", "k_c", "k_phi")]
+    soil = [f"soil.{k}" for k in (*shear, "K", "n", "k_c", "k_phi")]
+    # a drive key of value 0 (no pretension: no thrust at all) has no 10 % step
+    drive = [k for k in DRIVE_KEYS if getattr(case.track, k.split(".")[1]) not in (None, 0.0)]
+    return soil + drive
+
+
+def step_text(sources, sign="±") -> str:
+    """How the keys were moved, from their ``source`` values: ``"±1 sd"``, ``"±10 %"`` or both.
+
+    Parameters
+    ----------
+    sources : iterable of str
+        each key's :attr:`SensitivityInput.source` (:data:`CASE_SD` or :data:`TEN_PERCENT`) [-]
+    sign : str, optional
+        the sign written before the step, ``"±"``, ``"+-"``, ``"−"`` or ``"+"`` [-]
+
+    Examples
+    --------
+    >>> step_text(["case sd"]), step_text(["10 % of value"]), step_text(["case sd",
+    ...     "10 % of value"], "−")
+    ('±1 sd', '±10 %', '−1 sd or −10 %')
+    """
+    kinds = set(sources)
+    parts = []
+    if CASE_SD in kinds:
+        parts.append(f"{sign}1 sd")
+    if kinds - {CASE_SD}:
+        parts.append(f"{sign}{100 * DEFAULT_STEP:g} %")
+    return " or ".join(parts)
 
 
 def sensitivity_inputs(case: Case, names=None) -> list[SensitivityInput]:
@@ -165,7 +211,8 @@ def sensitivity_inputs(case: Case, names=None) -> list[SensitivityInput]:
     names : sequence of str or str, optional
         the keys, ``"soil.K"`` or ``"K"`` (a comma-separated string too);
         default the case's uncertain keys, or, without any, the soil keys
-        (the shear law's two, K, n, k_c, k_phi) [-]
+        (the shear law's two, K, n, k_c, k_phi) and the drive's
+        (:data:`DRIVE_KEYS`, those not zero) [-]
 
     Returns
     -------
@@ -203,13 +250,13 @@ def sensitivity_inputs(case: Case, names=None) -> list[SensitivityInput]:
         value = float(value)
         if name in given:
             sd = float(given[name])
-            step, source = sd, "case sd"
+            step, source = sd, CASE_SD
         else:
             if value == 0.0:
                 raise InputError(f"{name} = 0 in the case: {100 * DEFAULT_STEP:g} % of it is no "
                                  "step; give it an sd ({ value = ..., sd = ... })")
             step = DEFAULT_STEP * abs(value)
-            sd, source = step / INTERVAL_Z, f"{100 * DEFAULT_STEP:g} % of value"
+            sd, source = step / INTERVAL_Z, TEN_PERCENT
         if not sd > 0.0:
             raise InputError(f"{name}: its sd = {sd:g} must be > 0 for a sensitivity study")
         out.append(SensitivityInput(name, p, value, step, sd, source))
@@ -234,7 +281,7 @@ def _check(model: str, result: str) -> None:
                          f"{', '.join(NUMERIC_COLUMNS)}")
 
 
-def _solve(case, model, names, values, slip, result, executor, what):
+def _solve(case, model, names, values, slip, result, executor, what, every=False):
     batch = batch_sweep(case, model, names, values, slip, executor=executor)
     if not batch.ok.all():
         bad = np.flatnonzero(~batch.ok)
@@ -243,7 +290,7 @@ def _solve(case, model, names, values, slip, result, executor, what):
         raise InputError(f"the {model} model refused {bad.size} of {len(values)} {what} "
                          f"(first: {row}: {batch.errors[first]}); narrow the sd of the key "
                          "that causes it, or leave it out")
-    return batch.columns[result]
+    return batch.columns if every else batch.columns[result]
 
 
 @dataclass(frozen=True, eq=False)
@@ -265,9 +312,20 @@ class OneAtATime:
         ``source``, ``low_value``, ``high_value`` (SI; degrees), ``low_edge``,
         ``high_edge`` (True where the step stopped at the valid range's
         edge), ``base_result``, ``low_result``, ``high_result``, ``swing``
-        (``|high - low|``, in the result's SI unit)
+        (``|high - low|``, in the result's SI unit), ``drive_limited`` (True
+        where the friction drive limits the thrust at the case's values, at
+        that slip)
     notes : tuple of str
-        how the steps were chosen, as sentences [-]
+        how the steps were chosen, where the drive limits the thrust and
+        which swings are zero for that reason, as sentences [-]
+    drive_limited : ndarray of bool, shape (M,)
+        whether the friction drive (eq. 4.32) limits the thrust at the
+        case's values, per slip [-]
+    soil_thrust, tractive_effort : ndarray, shape (M,)
+        the soil's thrust and the tractive effort the drive transmits at the
+        case's values (vehicle totals; they differ where the drive limits) [N]
+    names : tuple of str
+        the keys moved, in the order they were given [-]
     """
 
     model: str
@@ -276,23 +334,33 @@ class OneAtATime:
     base: np.ndarray
     table: pd.DataFrame
     notes: tuple = ()
+    drive_limited: np.ndarray | None = None
+    soil_thrust: np.ndarray | None = None
+    tractive_effort: np.ndarray | None = None
+    names: tuple = ()
+
+    @property
+    def step(self) -> str:
+        """How the keys were moved: ``"±1 sd"``, ``"±10 %"`` or ``"±1 sd or ±10 %"``."""
+        return step_text(self.table["source"])
 
     def summary(self) -> str:
         """The table in display units, one block per slip, and the notes."""
         unit, scale = result_unit(self.result)
         lines = []
+        w = max([16] + [len(n) + 2 for n in self.table["name"]])  # the key column
         for i, base in zip(self.slip, self.base, strict=True):
             rows = self.table[self.table["slip"] == i]
             lines.append(f"one at a time, {self.model} model, {self.result} at slip {i:g}: "
                          f"{base / scale:.4g} {unit} at the case's values")
-            head = (f"  {'key':<16}{'value':>10}{'-step':>10}{'+step':>10}{'unit':>12}"
+            head = (f"  {'key':<{w}}{'value':>10}{'-step':>10}{'+step':>10}{'unit':>12}"
                     f"{'at -step':>11}{'at +step':>11}{'swing':>10}  step"
                     + ("" if unit == "-" else f" (results in {unit})"))
             lines += [head, "  " + "-" * (len(head) + 10)]
             for r in rows.itertuples():
                 edge = [s for s, e in (("-", r.low_edge), ("+", r.high_edge)) if e]
                 lines.append(
-                    f"  {r.name:<16}{r.value / r.scale:>10.4g}{r.low_value / r.scale:>10.4g}"
+                    f"  {r.name:<{w}}{r.value / r.scale:>10.4g}{r.low_value / r.scale:>10.4g}"
                     f"{r.high_value / r.scale:>10.4g}{r.unit:>12}"
                     f"{r.low_result / scale:>11.4g}{r.high_result / scale:>11.4g}"
                     f"{r.swing / scale:>10.4g}  {r.source}"
@@ -357,7 +425,12 @@ def one_at_a_time(case: Case, model: str, slip, names=None, result: str = "drawb
         high_edge.append(high > hi)
         values[1 + j, j] = max(low, lo)
         values[1 + p + j, j] = min(high, hi)
-    out = _solve(case, model, names, values, i, result, executor, "one-at-a-time sets")
+    columns = _solve(case, model, names, values, i, result, executor, "one-at-a-time sets",
+                     every=True)
+    out = columns[result]
+    thrust, effort = columns["soil_thrust_N"], columns["tractive_effort_N"]
+    # the drive's limit caps the thrust (models.results.track_result): min(soil, limit)
+    limited = thrust[0] > effort[0]
     rows = []
     for m, s in enumerate(i):
         for j, x in enumerate(inputs):
@@ -368,20 +441,54 @@ def one_at_a_time(case: Case, model: str, slip, names=None, result: str = "drawb
                 step=x.step, source=x.source, low_value=float(values[1 + j, j]),
                 high_value=float(values[1 + p + j, j]), low_edge=bool(low_edge[j]),
                 high_edge=bool(high_edge[j]), base_result=float(out[0, m]), low_result=lo_r,
-                high_result=hi_r, swing=abs(hi_r - lo_r)))
+                high_result=hi_r, swing=abs(hi_r - lo_r), drive_limited=bool(limited[m])))
     table = pd.DataFrame(rows)
     table["_order"] = np.tile(np.arange(p), i.size)
     table = (table.sort_values(["slip", "swing", "_order"], ascending=[True, False, True],
                                kind="stable").drop(columns="_order").reset_index(drop=True))
-    notes = [f"each key moved by -1 and +1 sd (the case's), or by +-{100 * DEFAULT_STEP:g} % "
-             "of its value where the case gives no sd; the others at the case's values"]
+    notes = [_moved_note(inputs)]
+    notes += _drive_notes(table, i, limited, thrust[0], effort[0], names)
     for j, x in enumerate(inputs):
         for side, hit in (("-", low_edge[j]), ("+", high_edge[j])):
             if hit:
                 notes.append(f"{x.name}: the {side}step leaves the valid range "
                              f"{x.parameter.range_text()} {x.parameter.unit}; it stops at the "
                              "range's edge".replace(" ;", ";"))
-    return OneAtATime(model, result, i, out[0].astype(float), table, tuple(notes))
+    return OneAtATime(model, result, i, out[0].astype(float), table, tuple(notes),
+                      np.asarray(limited, dtype=bool), thrust[0].astype(float),
+                      effort[0].astype(float), tuple(names))
+
+
+def _moved_note(inputs) -> str:
+    """How the keys were moved, and which: the first note of a one-at-a-time study."""
+    pct = f"{100 * DEFAULT_STEP:g} %"
+    ten = [x.name for x in inputs if x.source != CASE_SD]
+    if len(ten) == len(inputs):
+        return (f"the case gives no sd: each key moved by -{pct} and +{pct} of its value, one "
+                f"at a time, the others at the case's values; keys moved: {', '.join(ten)}")
+    text = (f"each key moved by -1 and +1 sd (the case's), or by +-{pct} of its value where "
+            "the case gives no sd; the others at the case's values")
+    return text + (f" (+-{pct}: {', '.join(ten)})" if ten else "")
+
+
+def _drive_notes(table, slips, limited, thrust, effort, names) -> list[str]:
+    """Where the drive limits the thrust: say so, and which swings are zero because of it."""
+    notes = []
+    for m, s in enumerate(slips):
+        if not limited[m]:
+            continue
+        rows = table[table["slip"] == float(s)]
+        tol = 1e-9 * max(abs(float(thrust[m])), abs(float(rows["base_result"].iloc[0])))
+        zero = [r.name for r in rows.itertuples() if r.swing <= tol]
+        text = (f"at slip {float(s):g} the drive limits the thrust: the soil would give "
+                f"{thrust[m] / 1e3:.4g} kN, the drive transmits {effort[m] / 1e3:.4g} kN "
+                "(eq. 4.32), so the soil's keys cannot move it")
+        if zero:
+            text += f"; {', '.join(zero)} swing 0 for that reason"
+        if not set(DRIVE_KEYS) & set(names):
+            text += (f"; study {', '.join(DRIVE_KEYS)} (the drive's keys) to see what moves it")
+        notes.append(text)
+    return notes
 
 
 @dataclass(frozen=True, eq=False)
@@ -460,18 +567,19 @@ class SobolIndices:
         pct = f"{100 * self.confidence:g} %"
         lines = []
         table = self.table
+        w = max([16] + [len(n) + 2 for n in self.names])  # the key column
         for m, s in enumerate(self.slip):
             lines.append(f"Sobol indices, {self.model} model, {self.result} at slip {s:g}: "
                          f"mean {self.mean[m] / scale:.4g} {unit}, sd {self.sd[m] / scale:.3g} "
                          f"{unit} ({self.n} x {len(self.names) + 2} = {self.evaluations} "
                          f"evaluations, seed {self.seed}; {pct} intervals)")
-            head = (f"  {'key':<16}{'sd':>10}{'unit':>12}{'S1':>8}{'[' + pct + ']':>19}"
+            head = (f"  {'key':<{w}}{'sd':>10}{'unit':>12}{'S1':>8}{'[' + pct + ']':>19}"
                     f"{'ST':>8}{'[' + pct + ']':>19}  sd from")
             lines += [head, "  " + "-" * (len(head) + 8)]
             for r in table[table["slip"] == s].itertuples():
                 p = parameter(*r.name.split("."))
                 lines.append(
-                    f"  {r.name:<16}{r.sd / p.scale:>10.4g}{p.display_unit:>12}{r.S1:>8.3f}"
+                    f"  {r.name:<{w}}{r.sd / p.scale:>10.4g}{p.display_unit:>12}{r.S1:>8.3f}"
                     f"{f'[{r.S1_lo:.3f}, {r.S1_hi:.3f}]':>19}{r.ST:>8.3f}"
                     f"{f'[{r.ST_lo:.3f}, {r.ST_hi:.3f}]':>19}  {r.source}")
         lines += [f"  {n}" for n in self.notes]
@@ -618,9 +726,15 @@ def sobol_indices(case: Case, model: str, slip, names=None, result: str = "drawb
         high = np.where(np.isfinite(boot.confidence_interval.high),
                         boot.confidence_interval.high, est.ravel()).reshape(est.shape)
     both = np.concatenate([f_a, f_b], axis=1)
-    notes.append("each key normal with the case's sd (or, without one, sd = "
-                 f"{100 * DEFAULT_STEP:g} % of its value / {INTERVAL_Z:g}: +-{100 * DEFAULT_STEP:g}"
-                 " % as a 95 % interval), truncated to its valid range; the keys independent")
+    pct = f"{100 * DEFAULT_STEP:g} %"
+    if all(x.source != CASE_SD for x in inputs):
+        notes.append(f"the case gives no sd: each key normal with sd = {pct} of its value / "
+                     f"{INTERVAL_Z:g} (+-{pct} as a 95 % interval), truncated to its valid "
+                     f"range; the keys independent; keys: {', '.join(names)}")
+    else:
+        notes.append("each key normal with the case's sd (or, without one, sd = "
+                     f"{pct} of its value / {INTERVAL_Z:g}: +-{pct} as a 95 % interval), "
+                     "truncated to its valid range; the keys independent")
     for x, cut in zip(inputs, cuts, strict=True):
         if cut > 1e-6:
             notes.append(f"{x.name}: the valid range {x.parameter.range_text()} cuts "
@@ -635,6 +749,77 @@ def sobol_indices(case: Case, model: str, slip, names=None, result: str = "drawb
         CONFIDENCE, tuple(correlated), tuple(notes))
 
 
+def study_notes(oat: OneAtATime, indices: SobolIndices | None = None) -> list[str]:
+    """The notes of both studies, and why a key with no swing can have a large Sobol index.
+
+    The one-at-a-time notes, then the Sobol notes, then, for each key whose
+    swing is none (below 1e-3 of the largest at its slip) while its total
+    Sobol index is large (at least 0.05, its interval clear of 0), one
+    sentence: a step of one key from the case's values cannot show an effect
+    that needs other keys moved too (an interaction, such as the drive's
+    limit deciding whether the soil's thrust counts) or a larger move (a
+    nonlinearity); the total index counts both.
+
+    Parameters
+    ----------
+    oat : OneAtATime
+        the one-at-a-time study [-]
+    indices : SobolIndices, optional
+        the Sobol indices at the same slips [-]
+
+    Returns
+    -------
+    list of str
+        the sentences [-]
+    """
+    notes = list(oat.notes)
+    if indices is None:
+        return notes
+    return notes + [n for n in indices.notes if n not in notes] + interaction_notes(oat, indices)
+
+
+def interaction_notes(oat: OneAtATime, indices: SobolIndices) -> list[str]:
+    """Why a key has no one-at-a-time swing but a large total Sobol index, where one has.
+
+    The sentences :func:`study_notes` ends with (see there); none where no key is so.
+
+    Parameters
+    ----------
+    oat : OneAtATime
+        the one-at-a-time study [-]
+    indices : SobolIndices
+        the Sobol indices at the same slips [-]
+
+    Returns
+    -------
+    list of str
+        one sentence per such key and slip [-]
+    """
+    notes = []
+    unit, scale = result_unit(oat.result)
+    st = indices.table
+    for m, s in enumerate(oat.slip):
+        rows = oat.table[oat.table["slip"] == float(s)]
+        largest = float(rows["swing"].max())
+        here = st[np.isclose(st["slip"], float(s), rtol=0.0, atol=1e-12)].set_index("name")
+        limited = oat.drive_limited is not None and bool(oat.drive_limited[m])
+        for r in rows.itertuples():
+            if r.name not in here.index:
+                continue
+            total, low = float(here.at[r.name, "ST"]), float(here.at[r.name, "ST_lo"])
+            if r.swing <= _NO_SWING * largest and total >= _LARGE_ST and low > 0.0:
+                why = ("an interaction: here the drive's limit decides whether the soil's "
+                       "thrust counts" if limited and r.name not in DRIVE_KEYS
+                       else "an interaction")
+                notes.append(
+                    f"{r.name} at slip {float(s):g}: a swing of {r.swing / scale:.3g} {unit} one "
+                    f"at a time but a total Sobol index of {total:.2f}: it moves the result "
+                    f"only together with other keys ({why}) or over a wider range than its "
+                    "step (a nonlinearity), which one key stepped from the case's values "
+                    "cannot show; the total index counts both".replace(" - one", " one"))
+    return notes
+
+
 def sensitivity_table(oat: OneAtATime, indices: SobolIndices | None = None) -> pd.DataFrame:
     """Both studies in one table, one row per slip and key, in the one-at-a-time order.
 
@@ -642,7 +827,7 @@ def sensitivity_table(oat: OneAtATime, indices: SobolIndices | None = None) -> p
     ``source``, ``low_value``, ``high_value`` (SI; the key's display unit is
     ``unit``, its SI value ``scale``), ``low_edge``, ``high_edge``,
     ``base_result``, ``low_result``, ``high_result``, ``swing`` (the result's
-    SI unit) and, with ``indices`` at the same slips, ``sobol_sd`` (SI),
+    SI unit), ``drive_limited`` and, with ``indices`` at the same slips, ``sobol_sd`` (SI),
     ``S1``, ``S1_lo``, ``S1_hi``, ``ST``, ``ST_lo``, ``ST_hi``.
 
     Examples

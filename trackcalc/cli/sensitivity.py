@@ -3,8 +3,10 @@
 ``trackcalc sensitivity CASE --slip 0.2`` swings each uncertain key of the
 case by +-1 sd, one at a time, and computes the Sobol indices of the result
 over them (``--samples``, a power of 2; 0 for the swings only).  ``-o``
-writes the table as CSV or xlsx (with the notes), or the tornado chart and
-the indices as a picture.
+writes the table in display units as CSV (after ``#`` lines on the case, the
+options and the notes) or as a formatted xlsx sheet with the tornado and the
+indices as native charts (:mod:`trackcalc.reports.sensitivitysheet`), or the
+tornado chart and the indices as a picture.
 """
 
 from __future__ import annotations
@@ -12,17 +14,18 @@ from __future__ import annotations
 import math
 import warnings
 
-import pandas as pd
-
 from ..analysis.sensitivity import (
+    CASE_SD,
     SensitivityWarning,
+    interaction_notes,
     one_at_a_time,
-    sensitivity_table,
+    sensitivity_inputs,
     sobol_indices,
 )
 from ..core.errors import CaseFileError, TrackcalcError
 from ..core.version import __version__
 from ..iotools.atomic import OutputTransaction
+from ..reports.sensitivitysheet import sensitivity_csv_text, write_sensitivity_workbook
 from .common import add_report_targets, check_model, load_case_arg, parse_slip, with_file
 from .console import print_warnings, say
 
@@ -61,13 +64,17 @@ def cmd_sensitivity(args, outputs: OutputTransaction) -> int:
                             f"(the balance of Sobol' points), e.g. {good}")
     case = load_case_arg(args.case)
     say(f"trackcalc {__version__}: sensitivity of {case.origin}")
-    if not case.uncertainty:
-        say("the case gives no uncertainty: every key moved by +-10 % of its value (one at a "
-            "time)" + ("" if args.samples == 0 else "; for the Sobol indices, sd = 10 % / "
-                       "1.96 (+-10 % as a 95 % interval)"))
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", SensitivityWarning)
         try:
+            inputs = sensitivity_inputs(case, args.keys)
+            ten = [x.name for x in inputs if x.source != CASE_SD]
+            if ten:
+                say(("the case gives no uncertainty: " if not case.uncertainty else
+                     "without an sd in the case: ") + ", ".join(ten) + " each moved by -10 % "
+                    "and +10 % of its value (one at a time)" + (
+                        "" if args.samples == 0 else "; for the Sobol indices, sd = 10 % / "
+                        "1.96 (+-10 % as a 95 % interval)"))
             oat = one_at_a_time(case, args.model, slip, names=args.keys, result=args.result)
             indices = None if args.samples == 0 else sobol_indices(
                 case, args.model, slip, names=args.keys, result=args.result, n=args.samples,
@@ -79,14 +86,16 @@ def cmd_sensitivity(args, outputs: OutputTransaction) -> int:
     if indices is not None:
         say()
         say(indices.summary())
+        for note in interaction_notes(oat, indices):  # no swing, a large total index: why
+            say(f"  {note}")
     print_warnings(caught, SensitivityWarning)
-    table = sensitivity_table(oat, indices)
     for out in outputs:
         suffix = out.suffix.lower()
         if suffix == ".csv":
-            outputs.write(out, lambda tmp: table.to_csv(tmp, index=False, float_format="%.10g"))
+            text = sensitivity_csv_text(oat, indices, case)
+            outputs.write(out, lambda tmp, text=text: tmp.write_text(text, encoding="utf-8"))
         elif suffix == ".xlsx":
-            outputs.write(out, lambda tmp: _write_sensitivity_xlsx(tmp, table, oat, indices))
+            outputs.write(out, lambda tmp: write_sensitivity_workbook(tmp, oat, indices, case))
         else:
             outputs.write(out, lambda tmp, suffix=suffix: save_sensitivity_plot(
                 tmp, suffix, oat, indices))
@@ -94,9 +103,3 @@ def cmd_sensitivity(args, outputs: OutputTransaction) -> int:
         say(f"wrote {out}")
     return 0
 
-
-def _write_sensitivity_xlsx(path, table, oat, indices):
-    notes = list(oat.notes) + (list(indices.notes) if indices is not None else [])
-    with pd.ExcelWriter(path, engine="openpyxl") as book:
-        table.to_excel(book, sheet_name="Sensitivity", index=False)
-        pd.DataFrame({"note": notes}).to_excel(book, sheet_name="Notes", index=False)

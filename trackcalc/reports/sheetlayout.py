@@ -14,7 +14,8 @@ import math
 import numpy as np
 
 __all__ = ["column_letter", "page_setup", "nice_axis", "axis_format", "scatter", "series",
-           "CHART_SIZE", "CHART_COLS", "CHART_ROWS", "chart_grid"]
+           "chart_title", "CHART_SIZE", "CHART_COLS", "CHART_ROWS", "CHART_COL_WIDTH",
+           "CHART_TITLE_SIZE", "chart_columns", "chart_grid"]
 
 
 def column_letter(index: int) -> str:
@@ -25,11 +26,12 @@ def column_letter(index: int) -> str:
 
 
 def page_setup(ws, area, landscape=True, title_rows=None, title_cols=None, fit_width=1,
-                row_breaks=()):
+                row_breaks=(), fit_height=0):
     """How a sheet prints: its print area, A4, fit to ``fit_width`` pages wide.
 
     ``area`` is a range or a list of ranges (each range starts a page);
-    ``row_breaks`` are rows after which a new page starts.  The footer names the
+    ``row_breaks`` are rows after which a new page starts; ``fit_height`` the
+    pages tall it is shrunk to (0: as many as it takes).  The footer names the
     sheet and the page.
     """
     from openpyxl.worksheet.page import PageMargins
@@ -41,7 +43,7 @@ def page_setup(ws, area, landscape=True, title_rows=None, title_cols=None, fit_w
     ws.page_setup.paperSize = Worksheet.PAPERSIZE_A4  # also for write-only sheets
     ws.sheet_properties.pageSetUpPr.fitToPage = True
     ws.page_setup.fitToWidth = fit_width
-    ws.page_setup.fitToHeight = 0
+    ws.page_setup.fitToHeight = fit_height
     if title_rows:
         ws.print_title_rows = title_rows
     if title_cols:
@@ -89,12 +91,37 @@ def axis_format(step: float, percent=False) -> str:
     return ("0" + ("." + "0" * decimals if decimals else "")) + ("%" if percent else "")
 
 
-def scatter(title, y_title, xs, ys, y_percent=False):
-    """A scatter chart with lines, its axes fitted to the data ``xs``, ``ys``."""
+#: Size of a chart's title [pt]: one line over the plot, not two lines of 14 pt.
+CHART_TITLE_SIZE = 11
+
+
+def chart_title(chart, text, size=CHART_TITLE_SIZE):
+    """Set a chart's title, bold at ``size`` points (openpyxl's default is 14 pt)."""
+    from openpyxl.chart.text import RichText, Text
+    from openpyxl.chart.title import Title
+    from openpyxl.drawing.text import (
+        CharacterProperties,
+        Paragraph,
+        ParagraphProperties,
+        RegularTextRun,
+    )
+
+    props = CharacterProperties(sz=int(size * 100), b=True)
+    para = Paragraph(pPr=ParagraphProperties(defRPr=props), r=[RegularTextRun(rPr=props,
+                                                                              t=text)])
+    chart.title = Title(tx=Text(rich=RichText(p=[para])), overlay=False)
+
+
+def scatter(title, y_title, xs, ys, y_percent=False, x_max=None):
+    """A scatter chart with lines, its axes fitted to the data ``xs``, ``ys``.
+
+    ``x_max`` ends the x axis there (the data's end) rather than at the next
+    whole major unit.
+    """
     from openpyxl.chart import ScatterChart
 
     ch = ScatterChart()
-    ch.title = title
+    chart_title(ch, title)
     ch.height, ch.width = CHART_SIZE
     ch.x_axis.title = "slip i [%]"
     ch.y_axis.title = y_title
@@ -107,6 +134,8 @@ def scatter(title, y_title, xs, ys, y_percent=False):
         amin, amax, step = nice_axis(data.min(), data.max()) if data.size else (0, 1, 0.2)
         axis.scaling.min, axis.scaling.max, axis.majorUnit = amin, amax, step
         axis.number_format = axis_format(step, pct)
+    if x_max is not None and x_max < ch.x_axis.scaling.max:
+        ch.x_axis.scaling.max = float(x_max)
     ch.x_axis.axPos = "b"
     ch.x_axis.crosses = "min"  # the slip axis at the bottom, also below negative forces
     return ch
@@ -137,6 +166,17 @@ CHART_COLS = 10  # columns of the default width per chart (16.9 cm)
 
 
 CHART_ROWS = 19  # rows of the default height per chart row (10 cm)
+
+
+#: Width of a chart sheet's columns, Excel's default (8.43 digits, 1.69 cm), set on the
+#: sheet: LibreOffice's own default is wider (2.26 cm), which left gaps between the charts.
+CHART_COL_WIDTH = 8.43
+
+
+def chart_columns(ws):
+    """Set the widths of a chart sheet's columns (before a write-only sheet's first row)."""
+    for c in range(1, 2 * CHART_COLS + 1):
+        ws.column_dimensions[column_letter(c)].width = CHART_COL_WIDTH
 
 
 def chart_grid(ws, charts):

@@ -9,7 +9,7 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-from ...analysis.sensitivity import result_unit
+from ...analysis.sensitivity import DEFAULT_STEP, INTERVAL_Z, result_unit, step_text
 from ...core.errors import InputError
 from ...core.parameters import parameter
 from .performance import PERFORMANCE_QUANTITIES
@@ -53,7 +53,7 @@ def _value_text(value, p_scale, unit):
 
 
 def plot_tornado(oat, ax=None, slip=None):
-    """A tornado chart: the result with each key at -1 and +1 sd, largest swing on top.
+    """A tornado chart: the result with each key at -1 and +1 sd (or ±10 %), largest swing on top.
 
     Parameters
     ----------
@@ -87,8 +87,13 @@ def plot_tornado(oat, ax=None, slip=None):
 
     Notes
     -----
-    A key's row label gives the values at -1 and +1 sd; a step that stopped at
-    the valid range's edge is marked ``*`` (the study's notes say which).
+    A key's row label gives the values at the -step and the +step; a step
+    that stopped at the valid range's edge is marked ``*`` (the study's notes
+    say which).  The title, the legend and the x label say how the keys were
+    moved: ``±1 sd`` (the case's), ``±10 %`` (of each value, where the case
+    gives no sd) or both.  Where the friction drive limits the thrust at the
+    case's values, a line on the chart says so: the soil's keys cannot move
+    the thrust there.
 
     Examples
     --------
@@ -122,11 +127,13 @@ def plot_tornado(oat, ax=None, slip=None):
         hi = (_value_text(p.hi, r.scale, r.unit) + "*") if r.high_edge else \
             _value_text(r.high_value, r.scale, r.unit)
         names.append(f"{r.label}\n{lo} | {hi}")
+    sources = rows["source"] if "source" in rows else ["case sd"]
+    step, minus, plus = (step_text(sources, sign) for sign in ("±", "−", "+"))
     art = {
         "low": ax.barh(y, low, left=base, height=0.6, color=SENSITIVITY_COLOURS["low"],
-                       label="key at −1 sd (left value)"),
+                       label=f"key at {minus} (left value)"),
         "high": ax.barh(y, high, left=base, height=0.6, color=SENSITIVITY_COLOURS["high"],
-                        label="key at +1 sd (right value)"),
+                        label=f"key at {plus} (right value)"),
         "base": ax.axvline(base, color="0.2", lw=1.0),
         "keys": rows["name"].tolist(),
     }
@@ -137,12 +144,17 @@ def plot_tornado(oat, ax=None, slip=None):
     ax.set_ylim(-0.7, n - 0.3)
     where = f"{model} model, " if model else ""
     ax.set(xlabel=f"{label} [{unit}]",
-           title=f"{label.split(' $')[0]} at slip {100 * slip:.3g} %: one key at a time, ±1 sd"
+           title=f"{label.split(' $')[0]} at slip {100 * slip:.3g} %: one key at a time, {step}"
                  f"\n({where}{base:.4g} {unit} at the case's values)")
     ax.grid(True, axis="x", alpha=0.3)
     ax.legend(fontsize=8, loc="lower right")
+    marks = []
     if rows["low_edge"].any() or rows["high_edge"].any():
-        ax.annotate("* stopped at the valid range's edge", (0.0, 0.0), xycoords="axes fraction",
+        marks.append("* stopped at the valid range's edge")
+    if "drive_limited" in rows and rows["drive_limited"].any():
+        marks.append("the drive limits the thrust at this slip: the soil's keys cannot move it")
+    if marks:
+        ax.annotate("\n".join(marks), (0.0, 0.0), xycoords="axes fraction",
                     xytext=(4, 4), textcoords="offset points", fontsize=7.5)
     return ax.figure, ax, art
 
@@ -212,6 +224,11 @@ def plot_sobol(indices, ax=None, slip=None):
     ax.set_ylim(-0.7, n - 0.3)
     caveat = "\nindependent marginals: the case's correlations are ignored" \
         if indices.correlated else ""
+    if (rows["source"] != "case sd").any():
+        ten = f"{100 * DEFAULT_STEP:g} %"
+        which = "each key's" if (rows["source"] != "case sd").all() else \
+            "without the case's sd, a key's"
+        caveat += f"\n{which} sd = {ten} of its value / {INTERVAL_Z:g} (±{ten} as a 95 % interval)"
     ax.set(xlabel="share of the variance [-]",
            title=f"{label.split(' $')[0]} at slip {100 * slip:.3g} %: Sobol indices, "
                  f"{pct} intervals\n({indices.model} model, {indices.n} × "
