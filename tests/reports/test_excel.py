@@ -16,6 +16,7 @@ import dataclasses
 import math
 import re
 import zipfile
+from pathlib import Path
 
 import excel_helpers as xh  # tests/excel_helpers.py (tests/conftest.py puts tests/ on sys.path)
 import numpy as np
@@ -105,6 +106,13 @@ def _input_rows(wb):
             and re.fullmatch(r"(soil|vehicle|track|run)\.\w+", ws.cell(row=r, column=1).value)}
 
 
+def _input_col(wb, header):
+    """The column of the Inputs table headed ``header``."""
+    ws = wb["Inputs"]
+    row = next(r for r in range(1, 20) if ws.cell(row=r, column=1).value == "key")
+    return next(c.column for c in ws[row] if c.value == header)
+
+
 def test_every_input_has_a_row_a_defined_name_and_the_input_style(saved, default_book):
     case = default_book[0]
     rows = _input_rows(saved)
@@ -122,7 +130,7 @@ def test_every_input_has_a_row_a_defined_name_and_the_input_style(saved, default
         # symbol, description, unit and source columns are filled
         assert ws.cell(row=r, column=2).value == (p.symbol or None)
         assert ws.cell(row=r, column=3).value == p.description
-        assert ws.cell(row=r, column=7).value
+        assert ws.cell(row=r, column=_input_col(saved, "source")).value
         v = getattr(getattr(case, p.table), p.key)
         v = "auto" if p.kind == "tilt" and v is None else v
         shown = ws.cell(row=r, column=4).value
@@ -313,7 +321,7 @@ def test_every_sheet_prints_fitted_to_the_page_width(saved):
         assert ws.print_area, ws.title
         assert ps.orientation == "landscape", ws.title
         assert ws.sheet_properties.pageSetUpPr.fitToPage, ws.title
-        assert ps.fitToHeight == 0, ws.title
+        assert ps.fitToHeight == (1 if ws.title == "Inputs" else 0), ws.title  # one page
         assert ps.fitToWidth == (3 if ws.title == "Data" else 1), ws.title
         assert ws.oddFooter.right.text == "page &P of &N"
     assert saved["Inputs"].print_title_rows == "$6:$6"
@@ -366,6 +374,40 @@ def test_inputs_sheet_is_readable(saved, default_book):
                  if coord in str(cf.sqref)]
         assert len(rules) == 1 and rules[0].formula == [f'LEFT({coord},6)<>"Result"']
         assert rules[0].dxf.font.color.rgb.endswith("C00000")
+
+
+def test_inputs_show_each_value_in_its_display_unit(saved, default_book):
+    """Column F: the SI input of D in the unit the other sheets speak, as a formula on D."""
+    case, book, _ = default_book
+    ws = saved["Inputs"]
+    heads = [c.value for c in ws[6]]
+    assert heads[:9] == ["key", "symbol", "description", "value", "unit", "in display units",
+                         "valid range", "source", "value used for the results"]
+    rows, col = _input_rows(saved), _input_col(saved, "in display units")
+    letter = ws.cell(row=1, column=col).column_letter
+    shown = {}
+    for p in PARAMETERS:
+        r = rows[f"{p.table}.{p.key}"]
+        cell = ws.cell(row=r, column=col)
+        v = getattr(getattr(case, p.table), p.key)
+        if p.kind in ("str", "choice", "int", "tilt") or v is None:
+            assert cell.value is None, p.key
+            continue
+        assert cell.value == f'=IF(ISNUMBER(D{r}),D{r}{"/1000" if p.scale == 1e3 else ""}' \
+            f'{"*1000" if p.scale == 1e-3 else ""},"")', p.key
+        check = book.checks[("Inputs", f"{letter}{r}")]
+        assert check.expected == pytest.approx(v / p.scale, rel=1e-15), p.key
+        unit = "" if p.display_unit in ("", "-") else f' "{p.display_unit}"'
+        assert cell.number_format.endswith(unit), p.key
+        shown[p.key] = (check.expected, p.display_unit)
+    # the values the issue found in SI (5,270 N/m^(n+1), 30,000 N) in kN and kPa
+    assert shown["k_c"] == (pytest.approx(5.27, rel=1e-12), "kN/m^(n+1)")
+    assert shown["k_phi"] == (pytest.approx(1515.04, rel=1e-12), "kN/m^(n+2)")
+    assert shown["c_a"] == (pytest.approx(2.69, rel=1e-12), "kPa")
+    assert shown["weight"] == (pytest.approx(24.0, rel=1e-12), "kN")
+    assert shown["K"] == (pytest.approx(25.0, rel=1e-12), "mm")
+    # the reader still takes column D (SI): the round trip is unchanged
+    assert same_case(read_case_from_workbook(default_book[2]), case)
 
 
 def test_stored_slips_are_the_decimals_asked_for(saved):
@@ -780,11 +822,36 @@ def test_vlookup_finds_every_slip_of_the_run(recalculated):
             assert got[col] == pytest.approx(want[model][n], rel=1e-12, abs=1e-9), (i, col)
 
 
-def test_the_default_workbook_prints_on_at_most_40_pages(default_book, tmp_path):
-    """LibreOffice's PDF export honours the page setup: at most 40 pages (228 before)."""
+def _documented_pages():
+    """The pages docs/excel.md says the default workbook prints on, and its table's sum."""
+    text = (Path(__file__).resolve().parents[2] / "docs" / "excel.md").read_text("utf-8")
+    (said,) = re.findall(r"The default case prints\s+on (\d+) pages", text)
+    table = text.split("| sheet | prints | pages |", 1)[1].split("\n\n", 1)[0]
+    cells = [ln.rsplit("|", 2)[1].strip() for ln in table.splitlines()[2:]]
+    sheets = [ln.split("|")[1].strip() for ln in table.splitlines()[2:]]
+    per = [int(c.split()[0]) * (3 if s.startswith("Trapezoidal, Rigid, Flexible") else 1)
+           for c, s in zip(cells, sheets, strict=True)]
+    return int(said), sum(per)
+
+
+def test_the_default_workbook_prints_on_the_pages_docs_excel_md_says(default_book, tmp_path):
+    """LibreOffice's PDF export honours the page setup: the count docs/excel.md gives (228
+    before the page setup; 22 while the last Inputs rows spilled to a second page)."""
     (pdf,) = xh.convert([default_book[2]], tmp_path, "pdf")
     pages = xh.pdf_pages(pdf)
-    assert 10 <= pages <= 40, pages
+    said, table = _documented_pages()
+    assert pages == said == table, (pages, said, table)
+    assert pages <= 40
+
+
+def test_the_inputs_sheet_prints_on_one_page(default_book, tmp_path):
+    wb = xh.load_formulas(default_book[2])
+    for name in wb.sheetnames:
+        if name != "Inputs":
+            del wb[name]
+    wb.save(tmp_path / "inputs.xlsx")
+    (pdf,) = xh.convert([tmp_path / "inputs.xlsx"], tmp_path / "pdf", "pdf")
+    assert xh.pdf_pages(pdf) == 1
 
 
 def test_no_cell_holds_an_error_value(recalculated):
@@ -863,6 +930,12 @@ def test_an_edited_input_changes_the_results_as_trackcalc_predicts(recalculated,
     before = trackcalc.sweep(case, "uniform", EDITED_SLIPS)
     assert np.all(np.abs(df.drawbar_pull_N.to_numpy() - before.drawbar_pull_N.to_numpy()) > 5)
     assert wb["Inputs"]["B4"].value.startswith("Inputs edited since export")
+    # the display column follows the edited SI inputs: 1800 Pa is 1.8 kPa, 30000 N 30 kN
+    rows, col = _input_rows(wb), _input_col(wb, "in display units")
+    for key, (value, unit) in {"soil.c_a": (1.8, "kPa"), "vehicle.weight": (30.0, "kN"),
+                               "soil.K": (20.0, "mm"), "track.pretension": (1.5, "kN")}.items():
+        assert wb["Inputs"].cell(row=rows[key], column=col).value == pytest.approx(
+            value, rel=1e-12), (key, unit)
     assert wb["Rigid"]["B3"].value.startswith("Inputs edited since export")
     # and the workbook a spreadsheet program saved reads back as the edited case
     back = read_case_from_workbook(files["edited"])

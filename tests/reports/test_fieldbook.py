@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 import time
 import tomllib
 import warnings
@@ -17,6 +18,7 @@ from types import SimpleNamespace
 
 import excel_helpers as xh  # tests/excel_helpers.py (tests/conftest.py puts tests/ on sys.path)
 import numpy as np
+import openpyxl
 import pandas as pd
 import pytest
 
@@ -151,8 +153,12 @@ def test_every_sheet_has_print_setup(books):
             assert ws.oddFooter.right.text == "page &P of &N", ws.title
             assert ws.oddFooter.center.text == "&A", ws.title
             if ws.title not in ("Summary", "Charts"):
-                assert ws.print_title_rows == "$3:$3", ws.title
                 assert ws.freeze_panes == "A4", ws.title
+                # the data sheets print nothing by default: one empty cell right of the table
+                (ref,) = re.findall(r"!\$([A-Z]+)\$1$", ws.print_area)
+                col = openpyxl.utils.column_index_from_string(ref)
+                assert col > ws.max_column and ws.print_title_rows is None, ws.title
+                assert "not printed by default" in ws["A2"].value, ws.title
 
 
 def test_charts_points_with_curves_and_residuals(books, comparison):
@@ -258,10 +264,8 @@ def test_35000_points_write_in_reasonable_time_and_charts_are_thinned(tmp_path):
     assert elapsed < 90, elapsed  # about 6 s on an idle machine; generous for a loaded CI
     wb = xh.load_formulas(path)
     assert wb["Records"].max_row == 3 + 70_000
-    assert wb["Records"].print_area.endswith(f"${3 + fieldbook.PRINT_RECORDS}")
     k = math.ceil(35_000 / fieldbook.CHART_POINTS)
     assert wb["Chart data"].max_row == 3 + 2 * len(range(0, 35_000, k))
-    assert wb["Chart data"].print_area.endswith(f"${3 + fieldbook.PRINT_RECORDS}")
     assert f"every {k}th of 35,000 points" in str(wb["Charts"]._charts[0].title.tx.rich.p[0].r[0].t)
 
 
@@ -291,7 +295,35 @@ def test_libreoffice_recalculates_the_residuals(recalculated, comparison, tracti
                                atol=1e-9)
 
 
-def test_the_workbooks_print_on_a_few_pages(books, tmp_path):
+def test_the_workbooks_print_their_summary_and_charts(books, tmp_path):
+    """LibreOffice prints the Summary and the Charts of each: 2 pages (the calibration
+    workbook printed 24 before, 22 of them its data sheets)."""
     pdfs = xh.convert(list(books.values()), tmp_path / "pdf", "pdf")
     for pdf in pdfs:
-        assert 3 <= xh.pdf_pages(pdf) <= 40, pdf
+        assert xh.pdf_pages(pdf) == 2, pdf
+
+
+def test_data_sheets_print_their_head_when_asked(comparison, tmp_path, monkeypatch):
+    monkeypatch.setattr(fieldbook, "PRINT_DATA", True)
+    monkeypatch.setattr(fieldbook, "PRINT_RECORDS", 50)
+    wb = xh.load_formulas(fieldbook.write_comparison_workbook(tmp_path / "p.xlsx", comparison))
+    for name in ("Records", "Chart data"):
+        assert wb[name].print_area.startswith(f"'{name}'!$A$1:") and \
+            wb[name].print_area.endswith("$53"), name
+        assert wb[name].print_title_rows == "$3:$3"
+    assert "the print area holds the first 50 of" in wb["Records"]["A2"].value
+
+
+def test_calibration_charts_have_room(books):
+    """Legends under the plot, hollow small markers over which the lines show, the slip axis
+    ending with the curves."""
+    wb = xh.load_formulas(books["fit"])
+    curves = wb["Curves"]
+    top = max(c.value for c in curves["C"][3:] if isinstance(c.value, float))
+    for ch in wb["Charts"]._charts:
+        assert ch.legend.position == "b"
+        assert ch.x_axis.scaling.max == pytest.approx(top, rel=1e-12)
+        assert ch.title.tx.rich.p[0].r[0].rPr.sz == 1100  # 11 pt, not two lines of 14
+    measured = [s for s in wb["Charts"]._charts[0].series if "Chart data" in s.yVal.numRef.f]
+    assert measured and all(s.marker.graphicalProperties.noFill for s in measured)
+    assert all(s.marker.size == 3 for s in measured)

@@ -35,9 +35,11 @@ UNCERTAINTY_SHEET = "Uncertainty"
 #: The Inputs table's headers of the key and the value columns, which the reader looks for.
 KEY_HEADER, VALUE_HEADER = "key", "value"
 
-#: The headers of the Inputs table, left to right.
-INPUT_HEADERS = (KEY_HEADER, "symbol", "description", VALUE_HEADER, "unit", "valid range",
-                 "source", "value used for the results")
+#: The headers of the Inputs table, left to right: the value (SI, the input the formulas
+#: use and the reader reads) and its unit, then the same value in the display unit the
+#: other sheets speak (kN, kPa, mm; a formula on the value, not read back).
+INPUT_HEADERS = (KEY_HEADER, "symbol", "description", VALUE_HEADER, "unit",
+                 "in display units", "valid range", "source", "value used for the results")
 
 #: Run options stored on the Inputs sheet beside the case parameters:
 #: (key, symbol, description, unit, range text).

@@ -5,9 +5,11 @@ bands of :class:`~trackcalc.analysis.uncertainty.Bands` (per model and slip:
 mean, standard deviation and the 2.5, 50 and 97.5 % percentiles of the
 drawbar pull, the tractive effort and the tractive efficiency; forces in
 kN), the spread of the derived results (the largest pull, the best
-efficiency and their slips), how the samples were drawn, and a chart of the
-drawbar pull's band per model.  The values are the Monte Carlo results, not
-formulas: a sampled study does not recalculate in a spreadsheet.
+efficiency and their slips), how the samples were drawn (each uncertain
+value's sd in its display unit), and, on the Bands chart sheet, one chart per
+model of its drawbar pull's median and 95 % band (two legend entries each).
+The values are the Monte Carlo results, not formulas: a sampled study does
+not recalculate in a spreadsheet.
 :func:`bands_csv_text` is the whole band table, every numeric column, SI.
 """
 
@@ -16,7 +18,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..analysis.uncertainty import STATISTICS, Bands
-from ..core.styles import MODEL_DASHES, model_hex
+from ..core.parameters import parameter
+from ..core.styles import model_hex
 from ..core.version import __version__
 from .sheetlayout import CHART_COLS, chart_grid, page_setup, scatter, series
 
@@ -68,7 +71,7 @@ def write_bands_sheet(wb, bands: Bands, title: str = "Bands"):
     lines = bands.describe().splitlines()
     unc = bands.case.uncertainty
     lines.append("uncertain values (mean = the case's value): " + ", ".join(
-        f"{n} sd {s:.4g}" for n, s in zip(unc.names, unc.sd, strict=True)))
+        f"{n} sd {_sd_text(n, s)}" for n, s in zip(unc.names, unc.sd, strict=True)))
     lines.append("values, not formulas: a sampled study does not recalculate in a "
                  "spreadsheet; trackcalc run --samples recomputes it")
     for k, text in enumerate(lines, start=2):
@@ -81,6 +84,7 @@ def write_bands_sheet(wb, bands: Bands, title: str = "Bands"):
     for c, h in enumerate(heads, start=1):
         ws.cell(row, c, h).font = bold
     der = bands.derived()
+    result_width = max([13] + [len(str(r)) + 2 for r in der["result"]])  # no name cut off
     for rec in der.itertuples(index=False):
         row += 1
         scale, unit = (1e-3, "kN") if rec.unit == "N" else (100.0, "%")
@@ -116,25 +120,42 @@ def write_bands_sheet(wb, bands: Bands, title: str = "Bands"):
                     c += 1
         blocks[m] = (first, row)
     for c in range(1, len(heads) + 1):
-        ws.column_dimensions[ws.cell(header_row, c).column_letter].width = 11 if c > 2 else 13
+        ws.column_dimensions[ws.cell(header_row, c).column_letter].width = \
+            result_width if c == 2 else 11 if c > 2 else 13
     ws.row_dimensions[header_row].height = 30
-    # the chart: the drawbar pull's median and 95 % band per model
-    xs = [t["slip"].to_numpy()]
-    ys = [t[f"drawbar_pull_N_{s}"].to_numpy() / 1e3 for s in ("q025", "q975")]
-    ch = scatter("Drawbar pull: median and 95 % band", "F_h [kN]", xs, ys)
+    # the charts: per model its drawbar pull's median and 95 % band, two legend entries
+    from openpyxl.chart.legend import LegendEntry
+
     col_med = 3 + STATISTICS.index("q500")
+    charts = []
     for n, (m, (first, last)) in enumerate(blocks.items()):
+        part = t[t["model"] == m]
+        xs = [part["slip"].to_numpy()]
+        ys = [part[f"drawbar_pull_N_{s}"].to_numpy() / 1e3 for s in ("q025", "q975")]
+        ch = scatter(f"{m}: drawbar pull F_h, median and 95 % band", "F_h [kN]", xs, ys)
         colour = model_hex(m, n)
-        ch.series.append(series(ws, col_med, 2, first, last, f"{m} median", colour,
-                                 MODEL_DASHES.get(m, "solid")))
-        for s in ("q025", "q975"):
-            ser = series(ws, 3 + STATISTICS.index(s), 2, first, last,
-                          f"{m} {_STAT_TEXT[s]}", colour, "dash")
+        ch.series.append(series(ws, col_med, 2, first, last, "median", colour, "solid"))
+        for s, label in (("q025", "95 % band (2.5 % and 97.5 %)"), ("q975", "97.5 %")):
+            ser = series(ws, 3 + STATISTICS.index(s), 2, first, last, label, colour, "dash")
             ser.graphicalProperties.line.width = 12700  # 1 pt: the band's edges
             ch.series.append(ser)
+        ch.legend.legendEntry = [LegendEntry(idx=2, delete=True)]  # one entry for the band
+        ch.legend.position = "t"
+        charts.append(ch)
     chart_ws = wb.create_sheet(f"{title} chart")
-    area, breaks = chart_grid(chart_ws, [ch])
+    area, breaks = chart_grid(chart_ws, charts)
     page_setup(chart_ws, area, row_breaks=breaks)
     last_col = ws.cell(1, max(len(heads), 2 * CHART_COLS // 2)).column_letter
     page_setup(ws, f"A1:{last_col}{row}", title_rows=f"{header_row}:{header_row}")
     return ws
+
+
+def _sd_text(name: str, sd: float) -> str:
+    """An uncertain value's sd in its display unit: ``0.2 kPa``, ``2 mm``."""
+    table, _, key = name.partition(".")
+    try:
+        p = parameter(table, key)
+    except KeyError:
+        return f"{sd:.4g}"
+    unit = "" if p.display_unit in ("", "-") else f" {p.display_unit}"
+    return f"{p.to_display(float(sd)):.4g}{unit}"

@@ -49,12 +49,18 @@ from .sheetlayout import chart_grid, column_letter, page_setup, scatter, series
 from .workbook.cells import LINE_HEIGHT, value_format, wrapped_lines
 
 __all__ = ["write_comparison_workbook", "write_traction_workbook", "write_comparison_csv",
-           "CHART_POINTS", "PRINT_RECORDS"]
+           "CHART_POINTS", "PRINT_RECORDS", "PRINT_DATA"]
 
 #: Most measured points a chart draws per quantity (every k-th beyond) [-].
 CHART_POINTS = 2000
 
-#: Rows of the Records sheet that print (the sheet keeps every row) [-].
+#: Whether the data sheets (Records, Curves, Chart data) print: by default only the
+#: Summary and the Charts do; each data sheet's print area is then one empty cell, which
+#: Excel and LibreOffice print as nothing [-].
+PRINT_DATA = False
+
+#: Rows of the Records and Chart data sheets that print with :data:`PRINT_DATA` (the
+#: sheets keep every row) [-].
 PRINT_RECORDS = 1000
 
 _QUANTITY_TEXT = {"drawbar_pull": "drawbar pull F_h", "tractive_effort": "tractive effort F_t"}
@@ -169,6 +175,20 @@ def _finish(ws, area, **kw):
     ws.oddFooter.left.text = "trackcalc field-test report"
 
 
+def _finish_data(ws, area, ncols, **kw):
+    """A data sheet's page setup: ``area`` with :data:`PRINT_DATA`, else nothing to print."""
+    if PRINT_DATA:
+        _finish(ws, area, **kw)
+    else:  # an empty cell right of the table: the sheet prints no page
+        kw.pop("title_rows", None)
+        empty = f"{column_letter(ncols + 2)}1"
+        _finish(ws, f"{empty}:{empty}", **kw)
+
+
+_NOT_PRINTED = ("not printed by default (the Summary and the Charts are the report): set "
+                "trackcalc.reports.fieldbook.PRINT_DATA, or give the sheet a print area")
+
+
 def _append(ws, row, values, lines=1):
     """Append row ``row`` (its height set first: a write-only row is written at once)."""
     if lines > 1:
@@ -191,9 +211,10 @@ def _records_sheet(ws, points, variants):
     ws.append([cells("Measured points and the models at their slips (forces in kN, "
                      "vehicle totals)", "title")])
     printed = min(n, PRINT_RECORDS)
-    note = ("residual = measured − model, a formula in each row; slip as a fraction"
-            + ("" if printed == n else f"; the print area holds the first {printed:,} of "
-               f"{n:,} rows (all are on the sheet)"))
+    note = ("residual = measured − model, a formula in each row; slip as a fraction; "
+            + (_NOT_PRINTED if not PRINT_DATA else "" if printed == n else
+               f"the print area holds the first {printed:,} of {n:,} rows (all are on the "
+               "sheet)")).rstrip("; ")
     ws.append([cells(note, "note")])
     heads = ["test", "line of the file", "slip i [-]", "weight W [kN]", "quantity",
              "measured [kN]"]
@@ -217,7 +238,7 @@ def _records_sheet(ws, points, variants):
         for k, c in enumerate(cols):
             row += [cells(model[k][i], "kn"), cells(f"=F{r}-{c}{r}", "kn")]
         ws.append(row)
-    _finish(ws, f"A1:{column_letter(ncols)}{3 + printed}", title_rows="3:3")
+    _finish_data(ws, f"A1:{column_letter(ncols)}{3 + printed}", ncols, title_rows="3:3")
     return 4, 3 + n
 
 
@@ -238,7 +259,8 @@ def _curves_sheet(ws, variants):
     _start(ws, (28, 12, 10, 14, 14), "A4")
     ws.append([cells("Model curves over the records' slips (vehicle totals, kN)", "title")])
     ws.append([cells("each model solved at 121 slips from 0 to just beyond the largest measured "
-                     "slip, at each weight of the records", "note")])
+                     "slip, at each weight of the records"
+                     + ("" if PRINT_DATA else f"; {_NOT_PRINTED}"), "note")])
     _append(ws, 3, [cells(h, "header") for h in ("curve", "weight W [kN]", "slip i [-]",
                                                  "drawbar pull F_h [kN]",
                                                  "tractive effort F_t [kN]")], 2)
@@ -251,7 +273,7 @@ def _curves_sheet(ws, variants):
                        cells(dp / 1e3, "kn"), cells(te / 1e3, "kn")])
             r += 1
         rows[(v.label, w)] = (first, r - 1)
-    _finish(ws, f"A1:E{r - 1}", landscape=False, title_rows="3:3")
+    _finish_data(ws, f"A1:E{r - 1}", 5, landscape=False, title_rows="3:3")
     return rows
 
 
@@ -269,8 +291,9 @@ def _chart_data_sheet(ws, points, variants):
     _start(ws, widths, "A4")
     ws.append([cells("The points the charts draw (values; every k-th point of the Records "
                      "sheet where there are many)", "title")])
-    ws.append([cells("residual = measured − model [kN]; the print area holds at most the first "
-                     f"{PRINT_RECORDS:,} rows", "note")])
+    ws.append([cells("residual = measured − model [kN]; " + (
+        f"the print area holds at most the first {PRINT_RECORDS:,} rows" if PRINT_DATA
+        else _NOT_PRINTED), "note")])
     heads = ["quantity", "weight W [kN]", "line of the file", "slip i [-]", "measured [kN]"]
     heads += [f"residual {v.label} [kN]" for v in variants]
     _append(ws, 3, [cells(h, "header") for h in heads],
@@ -294,22 +317,31 @@ def _chart_data_sheet(ws, points, variants):
                            *[cells(x[i], "kn") for x in res]])
                 r += 1
             blocks[(q, float(w))] = (first, r - 1, k, n)
-    # like Records, it prints its first PRINT_RECORDS rows: the charts are the print of it
-    _finish(ws, f"A1:{column_letter(len(heads))}{max(min(r - 1, 3 + PRINT_RECORDS), 3)}",
-            title_rows="3:3")
+    # like Records, it prints (with PRINT_DATA) its first PRINT_RECORDS rows: the charts
+    # are the print of it
+    _finish_data(ws, f"A1:{column_letter(len(heads))}{max(min(r - 1, 3 + PRINT_RECORDS), 3)}",
+                 len(heads), title_rows="3:3")
     return blocks
 
 
-def _marker_series(ws, col_y, col_x, first, last, title, colour, symbol):
-    """A scatter series of markers only (measured points, residuals)."""
+def _marker_series(ws, col_y, col_x, first, last, title, colour, symbol, hollow=False):
+    """A scatter series of markers only (measured points, residuals).
+
+    ``hollow`` markers (an outline, no fill) let the model lines under a cloud of
+    measured points show through.
+    """
     from openpyxl.chart import Reference, Series
 
     s = Series(Reference(ws, min_col=col_y, min_row=first, max_row=last),
                Reference(ws, min_col=col_x, min_row=first, max_row=last), title=title)
     s.marker.symbol = symbol
-    s.marker.size = 4
-    s.marker.graphicalProperties.solidFill = colour
+    s.marker.size = 3 if hollow else 4
+    if hollow:
+        s.marker.graphicalProperties.noFill = True
+    else:
+        s.marker.graphicalProperties.solidFill = colour
     s.marker.graphicalProperties.line.solidFill = colour
+    s.marker.graphicalProperties.line.width = 6350  # 0.5 pt
     s.graphicalProperties.line.noFill = True
     s.smooth = False
     return s
@@ -340,27 +372,29 @@ def _charts_sheet(ws, ws_data, ws_curves, points, variants, blocks, curve_rows, 
         ys = [sel["measured_N"] / 1e3] + [c[f"{q}_N"] / 1e3 for c in cv]
         xs = [sel["slip"]] + [c["slip"] for c in cv]
         name = _QUANTITY_TEXT[q]
+        x_max = max(float(np.max(x)) for x in xs)  # the axis ends with the curves
         ch = scatter(f"{name.rsplit(' ', 1)[0]}: measured ({_every(k, n)}), models",
-                      f"{name} [kN]", xs, ys)
-        ch.legend.position = "r"
+                      f"{name} [kN]", xs, ys, x_max=x_max)
+        ch.legend.position = "b"  # under the plot, the chart's whole width
         for j, (w, (first, last, _, _)) in enumerate(sorted(qb.items())):
             label = "measured" + (f", {w / 1e3:g} kN" if len(weights) > 1 else "")
             ch.series.append(_marker_series(ws_data, 5, 4, first, last, label,
                                             _MEASURED_COLOURS[j % len(_MEASURED_COLOURS)],
-                                            _MEASURED_MARKERS[j % len(_MEASURED_MARKERS)]))
+                                            _MEASURED_MARKERS[j % len(_MEASURED_MARKERS)],
+                                            hollow=True))
         for v in variants:
             for j, w in enumerate(weights):
                 first, last = curve_rows[(v.label, w)]
                 dash = v.dash if len(weights) == 1 else _WEIGHT_DASHES[j % len(_WEIGHT_DASHES)]
-                label = v.curve_label + (f", {w / 1e3:g} kN" if len(weights) > 1 else "")
+                label = v.label + (f", {w / 1e3:g} kN" if len(weights) > 1 else "")
                 ch.series.append(series(ws_curves, curve_col[q], 3, first, last, label,
                                          v.colour, dash))
         charts.append(ch)
         res = [v.comparison.points.loc[sel.index, f"{v.model}_residual_N"] / 1e3
                for v in variants]
         rch = scatter(f"{name.rsplit(' ', 1)[0]}: residual ({_every(k, n)})",
-                       "measured − model [kN]", [sel["slip"]], res)
-        rch.legend.position = "r"
+                       "measured − model [kN]", [sel["slip"]], res, x_max=x_max)
+        rch.legend.position = "b"
         rch.y_axis.crosses = "autoZero"
         for m, v in enumerate(variants):
             for first, last, _, _ in qb.values():
@@ -488,7 +522,8 @@ def _build(path, title, note, summary_rows, points, variants, what):
     summary_rows(s)
     _metrics_rows(s, variants)
     s.blank()
-    s.item("sheets", _SHEETS_TEXT)
+    s.item("sheets", _SHEETS_TEXT + ("" if PRINT_DATA else " Printing prints this Summary "
+                                     "and the Charts; the data sheets are on screen."))
     _about_rows(s)
     _finish(ws_sum, f"A1:{column_letter(_SUMMARY_COLS)}{s.row}", landscape=False)
     _records_sheet(ws_rec, points, variants)

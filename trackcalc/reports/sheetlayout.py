@@ -14,8 +14,8 @@ import math
 import numpy as np
 
 __all__ = ["column_letter", "page_setup", "nice_axis", "axis_format", "scatter", "series",
-           "chart_title", "CHART_SIZE", "CHART_COLS", "CHART_ROWS", "CHART_COL_WIDTH",
-           "CHART_TITLE_SIZE", "chart_columns", "chart_grid"]
+           "chart_title", "CHART_SIZE", "CHART_COLS", "CHART_ROWS", "CHART_TITLE_SIZE",
+           "chart_grid"]
 
 
 def column_letter(index: int) -> str:
@@ -115,8 +115,8 @@ def chart_title(chart, text, size=CHART_TITLE_SIZE):
 def scatter(title, y_title, xs, ys, y_percent=False, x_max=None):
     """A scatter chart with lines, its axes fitted to the data ``xs``, ``ys``.
 
-    ``x_max`` ends the x axis there (the data's end) rather than at the next
-    whole major unit.
+    ``x_max`` ends the x axis there (where the data end) rather than at the
+    next whole major unit of the data.
     """
     from openpyxl.chart import ScatterChart
 
@@ -134,7 +134,7 @@ def scatter(title, y_title, xs, ys, y_percent=False, x_max=None):
         amin, amax, step = nice_axis(data.min(), data.max()) if data.size else (0, 1, 0.2)
         axis.scaling.min, axis.scaling.max, axis.majorUnit = amin, amax, step
         axis.number_format = axis_format(step, pct)
-    if x_max is not None and x_max < ch.x_axis.scaling.max:
+    if x_max is not None:
         ch.x_axis.scaling.max = float(x_max)
     ch.x_axis.axPos = "b"
     ch.x_axis.crosses = "min"  # the slip axis at the bottom, also below negative forces
@@ -166,17 +166,6 @@ CHART_COLS = 10  # columns of the default width per chart (16.9 cm)
 
 
 CHART_ROWS = 19  # rows of the default height per chart row (10 cm)
-
-
-#: Width of a chart sheet's columns, Excel's default (8.43 digits, 1.69 cm), set on the
-#: sheet: LibreOffice's own default is wider (2.26 cm), which left gaps between the charts.
-CHART_COL_WIDTH = 8.43
-
-
-def chart_columns(ws):
-    """Set the widths of a chart sheet's columns (before a write-only sheet's first row)."""
-    for c in range(1, 2 * CHART_COLS + 1):
-        ws.column_dimensions[column_letter(c)].width = CHART_COL_WIDTH
 
 
 def chart_grid(ws, charts):

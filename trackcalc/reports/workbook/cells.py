@@ -150,19 +150,25 @@ def wrapped_lines(text, width: float, bold=False) -> int:
 
 
 def fit_row_heights(ws, rows, cols):
-    """Row heights that show every wrapped cell of ``cols`` (letters) in ``rows`` whole."""
+    """Row heights that show every wrapped cell of ``cols`` (letters) in ``rows`` whole.
+
+    A cell in a smaller font than 11 pt takes more characters to a line and less
+    height to each.
+    """
     from openpyxl.styles import Alignment
 
     widths = {c: ws.column_dimensions[c].width or 8.43 for c in cols}
     for r in rows:
-        n = 1
+        height = LINE_HEIGHT
         for c in cols:
             cell = ws[f"{c}{r}"]
             if isinstance(cell.value, str) and cell.value and not cell.value.startswith("="):
                 cell.alignment = Alignment(wrap_text=True, vertical="top")
-                n = max(n, wrapped_lines(cell.value, widths[c], bool(cell.font.b)))
-        if n > 1:
-            ws.row_dimensions[r].height = LINE_HEIGHT * n + 2
+                size = min(float(cell.font.sz or 11.0) / 11.0, 1.0)  # 12 pt: as 11
+                n = wrapped_lines(cell.value, widths[c] / size, bool(cell.font.b))
+                height = max(height, LINE_HEIGHT * size * n)
+        if height > LINE_HEIGHT:
+            ws.row_dimensions[r].height = height + 2
             for c in ws[r]:  # the other cells of a tall row at its top, beside the text
                 if c.value is not None and c.alignment.vertical != "top":
                     c.alignment = Alignment(vertical="top", wrap_text=c.alignment.wrap_text,

@@ -30,7 +30,7 @@ __all__ = [
     "xl_thrust_component", "xl_vertical_component", "xl_resistance_component",
     "xl_trapezoid_weight", "xl_trapezoid_sum", "xl_force_centre", "xl_linear_pressure",
     "xl_centre_of_pressure", "xl_loaded_length", "xl_loaded_start", "xl_start_pressure",
-    "xl_end_pressure", "xl_tilt", "xl_load_centre",
+    "xl_end_pressure", "xl_tilt", "xl_load_centre", "xl_display_value",
 ]
 
 
@@ -228,3 +228,24 @@ def xl_tilt(front_sinkage, rear_sinkage, length):
 def xl_load_centre(lever, cg_ahead, tilt, drawbar_pull, hitch_height, load):
     """Load centre of the tilted vehicle, (lever/2 - e) cos(beta) + F h/W_t (D24)."""
     return f"(({lever}/2)-{cg_ahead})*COS({tilt})+(({drawbar_pull}*{hitch_height})/{load})"
+
+
+# ---------------------------------------------------------------------------
+# units
+
+
+def xl_display_value(value, scale):
+    """An SI value in its display unit, value / scale; empty where the value is no number.
+
+    ``scale`` is the SI value of one display unit (1000 for kPa, 0.001 for
+    mm); a scale below one multiplies by its inverse (``*1000``, ``*3.6``
+    for km/h), so the formula reads as the conversion it is; a scale of one
+    is the value itself.
+
+    Examples
+    --------
+    >>> xl_display_value("D11", 1000.0), xl_display_value("D13", 0.001)
+    ('IF(ISNUMBER(D11),D11/1000,"")', 'IF(ISNUMBER(D13),D13*1000,"")')
+    """
+    factor = "" if scale == 1.0 else f"/{scale:.15g}" if scale > 1.0 else f"*{1.0 / scale:.15g}"
+    return f'IF(ISNUMBER({value}),{value}{factor},"")'

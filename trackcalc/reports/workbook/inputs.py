@@ -40,7 +40,7 @@ from .cells import (
     validation,
     value_format,
 )
-from .formulas import xl_shear_choice, xl_wong_internal_resistance
+from .formulas import xl_display_value, xl_shear_choice, xl_wong_internal_resistance
 
 __all__ = ["EXPLORER_MARK", "write_inputs", "write_uncertainty"]
 
@@ -48,7 +48,20 @@ __all__ = ["EXPLORER_MARK", "write_inputs", "write_uncertainty"]
 #: Columns of the Inputs table: the key, its value, and the value the results were computed with.
 _KEY_COL = INPUT_HEADERS.index(KEY_HEADER) + 1
 _VALUE_COL = INPUT_HEADERS.index(VALUE_HEADER) + 1
+_UNIT_COL = INPUT_HEADERS.index("unit") + 1
+_DISPLAY_COL = INPUT_HEADERS.index("in display units") + 1
+_RANGE_COL = INPUT_HEADERS.index("valid range") + 1
+_SOURCE_COL = INPUT_HEADERS.index("source") + 1
 _USED_COL = len(INPUT_HEADERS)
+
+#: Widths of the Inputs columns B to I (A fits the longest key): the table prints on one
+#: A4 page, landscape (columns A to H; I, the copy of D the status compares, is on screen),
+#: most descriptions and sources on one line, a long text value in a smaller font.
+_INPUT_WIDTHS = (7, 72, 32, 12, 18, 24, 38, 22)
+
+#: A text value longer than this (the soil's source) is shown in :data:`_LONG_TEXT_SIZE` pt.
+_LONG_TEXT = 120
+_LONG_TEXT_SIZE = 8
 
 
 #: A case changed in an explorer (trackcalc.ui) says so in its origin, after this mark:
@@ -91,7 +104,8 @@ def write_inputs(w: Writer, ws, case: Case, node_slip):
 
     w.title(ws, "trackcalc — inputs",
             "Edit the values in column D (input cells, named in_<key>), then run  trackcalc run "
-            "<this file>  to recompute everything. Numbers are SI (angles in degrees).")
+            "<this file>  to recompute everything. Numbers in D are SI (angles in degrees); "
+            "column F shows each in the unit the other sheets use (kN, kPa, mm).")
     ws["A3"] = "workbook format"
     ws["B3"] = FORMAT_MARKER
     w.name("tc_format", ws, 3, 2)
@@ -124,14 +138,19 @@ def write_inputs(w: Writer, ws, case: Case, node_slip):
         c = ws.cell(row=r, column=_VALUE_COL, value=v)
         c.style = "Input"
         c.number_format = value_format(v)
-        ws.cell(row=r, column=5, value=unit)
-        ws.cell(row=r, column=6, value=rng)
-        ws.cell(row=r, column=7, value=src)
+        if isinstance(v, str) and len(v) > _LONG_TEXT:
+            c.font = Font(name=c.font.name, size=_LONG_TEXT_SIZE, color=c.font.color)
+        ws.cell(row=r, column=_UNIT_COL, value=unit)
+        ws.cell(row=r, column=_RANGE_COL, value=rng)
+        ws.cell(row=r, column=_SOURCE_COL, value=src)
         used = ws.cell(row=r, column=_USED_COL, value=v)
         used.style = "trackcalc solver value"
         used.number_format = value_format(v)
+        if isinstance(v, str) and len(v) > _LONG_TEXT:  # its start, not a tall row
+            used.alignment = Alignment(wrap_text=False, vertical="top")
         w.name(INPUT_NAMES[key], ws, r, _VALUE_COL)
         ref = f"{column_letter(_VALUE_COL)}{r}"
+        _display_cell(w, ws, r, p, v, ref)
         if p is not None:
             spec = validation(p, ref)
             text = f"{p.description}; {p.range_text()} {p.si_unit}".strip()
@@ -163,11 +182,37 @@ def write_inputs(w: Writer, ws, case: Case, node_slip):
     w.name("tc_status", ws, 4, 2)
     _write_acting_inputs(w, ws, case, hrow)
     key_width = 1.2 * max(len(row[0]) for row in rows) + 2  # Consolas is wider than a digit
-    for col, width in zip("ABCDEFGH", (key_width, 8, 50, 26, 11, 20, 36, 26), strict=True):
-        ws.column_dimensions[col].width = width
-    fit_row_heights(ws, range(first, last + 1), "CDFGH")
+    for j, width in enumerate((key_width, *_INPUT_WIDTHS), start=1):
+        ws.column_dimensions[column_letter(j)].width = width
+    wrapped = "".join(column_letter(j) for j in (3, _VALUE_COL, _RANGE_COL, _SOURCE_COL))
+    fit_row_heights(ws, range(first, last + 1), wrapped)
     ws.freeze_panes = ws.cell(row=hrow + 1, column=1)
-    page_setup(ws, f"A1:H{last}", title_rows=f"{hrow}:{hrow}")
+    # one page: fitted to the page's width and height (docs/excel.md, Printing)
+    for r in range(first, last + 1):  # a gap between the right-aligned values and the text
+        for j in (_RANGE_COL, _UNIT_COL):
+            cell = ws.cell(row=r, column=j)
+            cell.alignment = Alignment(horizontal="left", indent=1,
+                                       vertical=cell.alignment.vertical,
+                                       wrap_text=cell.alignment.wrap_text)
+    page_setup(ws, f"A1:{column_letter(_SOURCE_COL)}{last}", title_rows=f"{hrow}:{hrow}",
+               fit_height=1)
+
+
+def _display_cell(w: Writer, ws, r: int, p, v, ref: str):
+    """The value in its display unit, with the unit in the number format (``2.69 kPa``).
+
+    A formula on the SI input cell, so that it follows an edit; not read back (the reader
+    reads column D).  Written for the numeric keys that have a value at export; empty for
+    text, choices, counts, the tilt and the run options.
+    """
+    if p is None or p.kind in ("str", "choice", "int", "tilt") or \
+            not isinstance(v, (int, float)) or isinstance(v, bool):
+        return
+    shown = p.to_display(float(v))
+    unit = p.display_unit
+    fmt = value_format(shown) + (f' "{unit}"' if unit not in ("", "-") else "")
+    w.formula(ws, r, _DISPLAY_COL, xl_display_value(ref, p.scale),
+              Check(shown, rtol=1e-12), fmt=fmt)
 
 
 def write_uncertainty(w: Writer, ws, case: Case):

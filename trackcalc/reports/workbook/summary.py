@@ -19,7 +19,7 @@ import numpy as np
 from ...core.styles import MODEL_DASHES, QUANTITY_STYLES, model_hex
 from ...core.version import __version__
 from ...iotools.workbook_format import FORMAT_MARKER
-from ..sheetlayout import chart_columns, chart_grid, column_letter, page_setup, scatter, series
+from ..sheetlayout import chart_grid, column_letter, page_setup, scatter, series
 from .cells import Check, Writer, bold, fit_row_heights, number_format, status_check, status_style
 from .inputs import EXPLORER_MARK
 
@@ -145,7 +145,6 @@ def write_charts(ws_chart, ws_res, blocks):
     ws_chart["A1"] = ("Charts of the Results sheet, forces in kN (the uniform curves follow the "
                       "inputs live; the axes are set to the exported data)")
     ws_chart["A1"].font = bold()
-    chart_columns(ws_chart)
     slips = [b.values["slip"] for b in blocks.values()]
     charts = []
     for model, b in blocks.items():
