@@ -565,7 +565,8 @@ def _inputs(path):
 
     wb = load_workbook(path)
     ws = wb["Inputs"]
-    inputs = {ws.cell(r, 1).value: (ws.cell(r, 4).value, ws.cell(r, 7).value)
+    source = next(c.column for c in ws[6] if c.value == "source")  # by its header
+    inputs = {ws.cell(r, 1).value: (ws.cell(r, 4).value, ws.cell(r, source).value)
               for r in range(7, ws.max_row + 1) if ws.cell(r, 1).value}
     about = {wb["About"].cell(r, 1).value: wb["About"].cell(r, 2).value
              for r in range(1, wb["About"].max_row + 1)}

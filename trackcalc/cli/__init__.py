@@ -167,15 +167,17 @@ def build_parser() -> argparse.ArgumentParser:
                    help="the result column (default drawbar_pull_N; also tractive_effort_N, "
                         "tractive_efficiency, ...)")
     p.add_argument("--keys", help="comma-separated case keys, e.g. soil.K,soil.c_a (default: "
-                   "the case's uncertain keys, or the soil's c_a, delta, K, n, k_c, k_phi)")
+                   "the case's uncertain keys, or the soil's c_a, delta, K, n, k_c, k_phi and "
+                   "the drive's pretension, drive_friction, wrap_angle at +-10 %%)")
     p.add_argument("--samples", type=int, default=1024,
                    help="Sobol base sample, a power of 2 (default 1024; the model is solved "
                         "samples x (keys + 2) times); 0: one at a time only")
     p.add_argument("--seed", type=int, default=0, help="seed of the Sobol sample (default 0)")
     p.add_argument("-o", "--output", action="append", metavar="OUT",
-                   help="write OUT.csv (one row per key: swings and indices), OUT.xlsx (the "
-                        "same and the notes) or OUT.png/.pdf/.svg (tornado chart and Sobol "
-                        "indices); may be repeated")
+                   help="write OUT.csv (one row per key: swings and indices, display "
+                        "units), OUT.xlsx (the same as a printable sheet with the notes and "
+                        "the tornado as a chart) or OUT.png/.pdf/.svg (tornado chart and "
+                        "Sobol indices); may be repeated")
     p = sub.add_parser("app", help="open the dashboard in the browser (needs the app extra)")
     p.add_argument("case", nargs="?",
                    help="TOML case file or workbook to open with (default: the built-in case)")
