@@ -27,7 +27,7 @@ import pytest
 from trackcalc import InputError, SolverError
 from trackcalc.equations.profiles import flexible_geometry_valid
 from trackcalc.models import wheeled
-from trackcalc.models.solver import batched_newton, fd_jacobian
+from trackcalc.models.solver import batched_newton, fd_jacobian, newton_steps
 from trackcalc.models.wheeled import (
     EQUATIONS,
     WheeledProblem,
@@ -192,9 +192,37 @@ def test_newton_error_names_the_slip_and_the_equation():
                        r"the square stays out of balance \(relative residual 1"):
         batched_newton(integrate, residuals, np.array([[1.0, 0.0], [1.0, 0.0]]), np.ones(2),
                        "squares", np.array([0.3, 0.6]), equations=("the square", "the pull"))
-    with pytest.raises(SolverError, match=r"slip = 0\.3: residual 0 stays out of balance"):
+    with pytest.raises(SolverError, match=r"slip = 0\.3: residual 0 stays out of balance") as info:
         batched_newton(integrate, residuals, np.array([[1.0, 0.0], [1.0, 0.0]]), np.ones(2),
                        "squares", np.array([0.3, 0.6]))
+    assert info.value.slips == (0.3,)  # the slips that failed, for sweep_models
+
+
+def test_a_singular_jacobian_is_a_named_error_not_a_linalg_error():
+    # issue 17: c_a = 1e30 made the rigid track's Jacobian singular and numpy's LinAlgError
+    # reached the user.  Here a system whose residual does not depend on its unknown (J = 0)
+    # beside one that solves: the first ends as a SolverError naming its slip
+    def integrate(z, idx):
+        return z[:, :1] ** 2, np.ones(len(z), dtype=bool)
+
+    def residuals(E, y, idx):
+        flat = np.where(idx == 0, 1.0, E[:, 0] - 4.0)  # slip 0.1: no dependence on a at all
+        return np.column_stack([flat, y[:, 1]])
+
+    with pytest.raises(SolverError, match=r"^flat: no equilibrium found at slip = 0\.1") as info:
+        batched_newton(integrate, residuals, np.array([[1.0, 0.0], [1.0, 0.0]]), np.ones(2),
+                       "flat", np.array([0.1, 0.2]))
+    assert info.value.slips == (0.1,)
+
+
+def test_newton_steps_of_a_singular_system_are_nan_and_the_others_solved():
+    J = np.array([[[2.0, 1.0], [0.0, 4.0]], [[1.0, 2.0], [2.0, 4.0]], [[1.0, 0.0], [0.0, 1.0]]])
+    R = np.array([[3.0, 4.0], [1.0, 1.0], [5.0, 6.0]])
+    steps = newton_steps(J, R)
+    assert np.isnan(steps[1]).all()
+    # the regular ones as numpy solves them one by one (the same LAPACK call: round-off)
+    for k in (0, 2):
+        np.testing.assert_allclose(steps[k], np.linalg.solve(J[k], R[k]), rtol=1e-15)
 
 
 def test_fd_jacobian_error_where_no_step_stays_in_the_geometry():

@@ -120,7 +120,7 @@ def model_totals(case: Case, model: str, slip, quantities=QUANTITIES):
         if not np.all(np.isfinite(v)):
             bad = float(i[~np.isfinite(v)][0])
             raise SolverError(f"{model} model: {q.replace('_', ' ')} is not a finite number "
-                              f"at slip = {bad:.6g}")
+                              f"at slip = {bad:.6g}", slips=i[~np.isfinite(v)])
     return out
 
 

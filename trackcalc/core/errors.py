@@ -41,7 +41,17 @@ class CaseFileError(InputError):
 
 
 class SolverError(TrackcalcError, RuntimeError):
-    """A nonlinear solve (weight transfer, sinkage) that has no solution."""
+    """A nonlinear solve (weight transfer, sinkage) that has no solution.
+
+    ``slips`` holds the slips the solve failed at, where the solver knows
+    them (a tuple of floats); ``()`` for a failure that is not one of some
+    slips (no starting state, a geometry that does not exist at all).
+    ``trackcalc.models.sweep_models`` uses them to solve the other slips.
+    """
+
+    def __init__(self, *args, slips=()):
+        super().__init__(*args)
+        self.slips = tuple(float(s) for s in slips)
 
 
 class PlausibilityWarning(UserWarning):

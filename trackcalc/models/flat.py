@@ -339,7 +339,7 @@ def _trapezoid_bracketed(case: Case, i, t, w, strict=True):
             raise SolverError(
                 f"trapezoidal model: no weight-transfer equilibrium at slip = {bad:.6g}: the "
                 f"centre of pressure would leave the contact (drawbar_height = "
-                f"{v.drawbar_height:g} m, cg_ahead = {v.cg_ahead:g} m)")
+                f"{v.drawbar_height:g} m, cg_ahead = {v.cg_ahead:g} m)", slips=i[neg[~found]])
         failed[neg[~found]] = True
     go = np.flatnonzero(~failed)
     F = np.zeros(i.shape)
@@ -348,7 +348,8 @@ def _trapezoid_bracketed(case: Case, i, t, w, strict=True):
                                     tolerances={"xatol": 1e-9, "xrtol": 4e-16})
         if strict and np.any(~res.success):
             raise SolverError(f"trapezoidal model: weight-transfer solve failed at slip = "
-                              f"{float(i[go][~res.success][0]):.6g}")
+                              f"{float(i[go][~res.success][0]):.6g}",
+                              slips=i[go][~res.success])
         F[go] = np.where(res.success, res.x, 0.0)
         failed[go] = ~res.success
     return F if strict else (F, failed)

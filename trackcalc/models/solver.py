@@ -46,7 +46,7 @@ import numpy as np
 
 from ..core.errors import SolverError
 
-__all__ = ["batched_newton", "fd_jacobian"]
+__all__ = ["batched_newton", "fd_jacobian", "newton_steps"]
 
 
 def batched_newton(integrate, residuals, y0, scale, what, slip, tol=1e-12, maxiter=60, jac=None,
@@ -132,13 +132,23 @@ def batched_newton(integrate, residuals, y0, scale, what, slip, tol=1e-12, maxit
     >>> np.round(y[:, 0], 10).tolist()
     [1.0, 1.4142135624, 2.0, 3.0]
     """
+    # inf and NaN are part of the method (no geometry, no solution: an infinitely large
+    # residual), so the arithmetic on them warns nobody; a system that keeps them fails
+    # with a SolverError that names its slip
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore", under="ignore"):
+        return _batched_newton(integrate, residuals, y0, scale, what, slip, tol, maxiter, jac,
+                               equations)
+
+
+def _batched_newton(integrate, residuals, y0, scale, what, slip, tol, maxiter, jac, equations):
     m = y0.shape[0]
     y = y0.copy()
     every = np.arange(m)
     E, ok = integrate(y[:, :-1], every)
     if not np.all(ok):
         bad = int(np.flatnonzero(~ok)[0])
-        raise SolverError(f"{what}: no valid starting state at slip = {slip[bad]:.6g}")
+        raise SolverError(f"{what}: no valid starting state at slip = {slip[bad]:.6g}",
+                          slips=np.asarray(slip)[~ok])
     R = residuals(E, y, every)
     h = 1e-7 * scale
     q = y.shape[1]
@@ -154,8 +164,7 @@ def batched_newton(integrate, residuals, y0, scale, what, slip, tol=1e-12, maxit
             J[fd] = fd_jacobian(integrate, residuals, y[fd], E[fd], R[fd], fd, h, what, slip)
             stale[fd] = False
         k = act.size
-        with np.errstate(invalid="ignore", divide="ignore"):
-            dy = -np.linalg.solve(J[act], R[act][..., None])[..., 0]
+        dy = -newton_steps(J[act], R[act])
         lam = np.ones(k)
         todo = np.isfinite(dy).all(axis=1)  # the systems still searching along their step
         stale[act[~todo]] = True
@@ -179,14 +188,15 @@ def batched_newton(integrate, residuals, y0, scale, what, slip, tol=1e-12, maxit
             stale[ii[~better]] = True
             todo[sub[better]] = False
     norm = np.max(np.abs(R), axis=1)
-    if np.any(norm > max(tol, 1e-9)):
-        bad = int(np.flatnonzero(norm > max(tol, 1e-9))[0])
+    failed = ~(norm <= max(tol, 1e-9))  # NaN fails too
+    if np.any(failed):
+        bad = int(np.flatnonzero(failed)[0])
         worst = int(np.argmax(np.abs(R[bad])))
         part = f"residual {worst}" if equations is None else equations[worst]
         raise SolverError(f"{what}: no equilibrium found at slip = {slip[bad]:.6g}: "
                           f"{part} stays out of balance (relative residual "
                           f"{norm[bad]:.3g}); the load, the weight transfer or the geometry may "
-                          "be outside what the model can carry")
+                          "be outside what the model can carry", slips=np.asarray(slip)[failed])
     return y, J
 
 
@@ -244,9 +254,9 @@ def fd_jacobian(integrate, residuals, ya, Ea, Ra, idx, h, what, slip):
         steps[back] -= 2.0 * shift[back]
         Es[back], okb = integrate(steps[back], idx2[back])
         if not np.all(okb):
-            bad = int(idx[np.flatnonzero(back)[~okb][0] % k])
+            lost = idx[np.flatnonzero(back)[~okb] % k]
             raise SolverError(f"{what}: the solution leaves the model's geometry at slip = "
-                              f"{slip[bad]:.6g}")
+                              f"{slip[int(lost[0])]:.6g}", slips=np.asarray(slip)[lost])
     for j in range(nz):
         rows = slice(j * k, (j + 1) * k)
         yj = ya.copy()
@@ -256,3 +266,38 @@ def fd_jacobian(integrate, residuals, ya, Ea, Ra, idx, h, what, slip):
     yF[:, nz] += h[nz]
     J[:, :, nz] = (residuals(Ea, yF, idx) - Ra) / h[nz]
     return J
+
+
+def newton_steps(J, R):
+    """The Newton steps :math:`J^{-1} R` of a stack of systems; NaN for a singular one.
+
+    Parameters
+    ----------
+    J : ndarray
+        Jacobians ``(k, q, q)``
+    R : ndarray
+        residuals ``(k, q)``
+
+    Returns
+    -------
+    ndarray
+        ``(k, q)``: the solution of each system, all NaN where its Jacobian
+        is singular (:func:`batched_newton` then renews it, and a system
+        whose Jacobian stays singular ends as one that does not converge)
+
+    Examples
+    --------
+    >>> J = np.array([[[2.0, 0.0], [0.0, 4.0]], [[1.0, 1.0], [1.0, 1.0]]])
+    >>> newton_steps(J, np.ones((2, 2))).tolist()
+    [[0.5, 0.25], [nan, nan]]
+    """
+    try:
+        return np.linalg.solve(J, R[..., None])[..., 0]
+    except np.linalg.LinAlgError:  # one singular system fails the stack: solve them apart
+        out = np.full(R.shape, np.nan)
+        for k in range(R.shape[0]):
+            try:
+                out[k] = np.linalg.solve(J[k], R[k])
+            except np.linalg.LinAlgError:
+                pass
+        return out
