@@ -669,3 +669,37 @@ def test_slips_in_any_order_and_repeated_give_the_sorted_results(model):
     # the same arrays, so bit for bit is what the code guarantees
     for col in ("drawbar_pull_N", "tractive_effort_N", "max_sinkage_m", "tilt_deg"):
         np.testing.assert_array_equal(mixed[col].to_numpy(), ref.loc[slip, col].to_numpy())
+
+
+# ------------------------------------------------------------------ values the solve cannot take
+
+@pytest.mark.parametrize("model, changes, words", [
+    # issue 17: a singular Jacobian (numpy's LinAlgError) in the rigid Newton
+    ("rigid", {"soil__c_a": 1e30}, "rigid track (equilibrium sinkage): no equilibrium found"),
+    # a bracket without a change of sign (scipy's ValueError) in the flexible start
+    ("flexible", {"soil__c_a": 1e30}, "no level sinkage of the wheels carries the load 12000 N"),
+    # numpy's overflow RuntimeWarnings before the error (warnings are errors in this suite)
+    ("flexible", {"track__wheel_spacing": 1e308}, "vertical force on the wheels is not a finite"),
+])
+def test_absurd_values_end_in_one_solver_error(case, model, changes, words):
+    bad = case.replace(**changes)
+    with pytest.raises(SolverError) as info:
+        sweep(bad, model, [0.0, 0.1, 0.3])
+    msg = str(info.value)
+    assert words in msg and "\n" not in msg
+
+
+def test_the_stiff_clays_solve_on_their_tiny_sinkages(case):
+    # the sinkage scale of the residuals and difference steps is the start's own sinkage:
+    # with the old floor of 1 um the rigid track on Wong's WES heavy clay (25 %, static
+    # sinkage 2.4e-15 m) had difference steps 40 times its sinkage and did not converge
+    clay = case.replace(soil__n=0.13, soil__k_c=12.7e3, soil__k_phi=1555.95e3)
+    with pytest.warns(trackcalc.PlausibilityWarning, match="barely sinks"):
+        df = sweep(clay, "rigid", [0.0, 0.1, 0.3, 0.6])
+    assert (df["vertical_residual_N"].abs() <= 1e-9 * clay.track_load).all()
+    assert (df["max_sinkage_m"] < 1e-13).all() and (df["max_sinkage_m"] > 0).all()
+    # a level track at zero slip: the uniform pressure of the flat model, to round-off
+    with pytest.warns(trackcalc.PlausibilityWarning, match="barely sinks"):
+        flat = sweep(clay, "uniform", [0.0])
+    assert df["front_sinkage_m"].iloc[0] == pytest.approx(flat["max_sinkage_m"].iloc[0],
+                                                         rel=1e-9)

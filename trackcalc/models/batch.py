@@ -7,7 +7,8 @@ of ``names[j]`` in set k (SI, degrees for angles), and returns every numeric
 column of :func:`~trackcalc.models.sweep.sweep` as an ``(N, M)`` array,
 without a DataFrame per set.  A set the model refuses (a soil that cannot
 carry the track, a vehicle that would tip) is not an error of the batch: its
-row is NaN, ``ok[k]`` is False and its message is kept.
+row is NaN, ``ok[k]`` is False and its message is kept.  A set's plausibility
+warnings are not passed on (the case's own sweep gives them once).
 
 The uniform and trapezoidal models are vectorised over sets: blocks of
 sets are solved at every (set, slip) point at once, the case values of the
@@ -23,11 +24,12 @@ same as the serial run's, bit for bit, whatever the executor.
 from __future__ import annotations
 
 import dataclasses
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..core.errors import InputError, SolverError
+from ..core.errors import InputError, PlausibilityWarning, SolverError
 from ..core.parameters import FLAT_MODELS, spec
 from ..equations.quadrature import graded_nodes, grading_levels
 from .case import Case, passes_cross_checks
@@ -328,10 +330,17 @@ def _grading_levels(ratio):
 
 
 def _solve_chunk(case: Case, model: str, names, values, slip, sinkage):
-    """One chunk of sets: vectorised over sets for the flat models, else the serial loop."""
-    if model in FLAT_MODELS:
-        return _solve_flat(case, model, names, values, slip, sinkage)
-    return _solve_sets(case, model, names, values, slip, sinkage)
+    """One chunk of sets: vectorised over sets for the flat models, else the serial loop.
+
+    The sets' plausibility warnings (a soil that barely sinks, D30) are not
+    passed on: a thousand variants of one case would repeat the warning the
+    case's own sweep gives once, each with its own numbers.
+    """
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PlausibilityWarning)
+        if model in FLAT_MODELS:
+            return _solve_flat(case, model, names, values, slip, sinkage)
+        return _solve_sets(case, model, names, values, slip, sinkage)
 
 
 def batch_sweep(case: Case, model: str, names, values, slip, *, sinkage=None, executor=None,

@@ -28,8 +28,9 @@ mode and the slips, and names the parts of the model:
 
   with :math:`W_t` the track load [N], :math:`L_\beta` the lever the tilt
   is measured over (the rigid contact length L, or the wheel spacing
-  :math:`l_w`) [m] and :math:`z_s = \max(z_0, 10^{-6}\ \mathrm{m})`, z_0
-  the starting sinkage [m];
+  :math:`l_w`) [m] and :math:`z_s = z_0`, the starting sinkage [m] (at
+  least the smallest normal double, so that a stiff clay's sinkage of
+  :math:`10^{-15}` m is solved to the same relative tolerance as a sand's);
 - :meth:`~WheeledProblem.start`: the starting point.
 
 The solve
@@ -254,8 +255,10 @@ def _flexible_level_start(case: Case, rule):
         if not flexible_geometry_valid(zz, zz, r, tr.wheel_spacing, tr.exit_rule,
                                        tr.exit_ratio, tr.okello_C)[0]:
             return np.inf
-        out = _flexible_state(case, zero, zz, zz, rule)[0]
-        return float(out["vertical_force"][0]) / case.track_load - 1.0
+        with np.errstate(all="ignore"):  # overflow is no geometry: the solve says so
+            out = _flexible_state(case, zero, zz, zz, rule)[0]
+            value = float(out["vertical_force"][0]) / case.track_load - 1.0
+        return value if np.isfinite(value) else np.inf
 
     hi = 0.5 * r
     while not np.isfinite(excess(hi)) and hi > 1e-6 * r:
@@ -266,7 +269,19 @@ def _flexible_level_start(case: Case, rule):
             raise SolverError(
                 f"flexible track: the soil cannot carry the load {case.track_load:.6g} N with "
                 f"the wheels sunk to {hi:.6g} m (wheel radius {r:.6g} m)")
-    return float(brentq(excess, 1e-9 * r, hi, xtol=1e-12 * r))
+    lo = 1e-9 * r
+    f_hi, f_lo = excess(hi), excess(lo)
+    if not (np.isfinite(f_hi) and f_lo < 0):  # brentq needs a change of sign
+        law = case.shear_law
+        raise SolverError(
+            f"flexible track: no level sinkage of the wheels carries the load "
+            f"{case.track_load:.6g} N: the soil's vertical force on the wheels is "
+            + ("not a finite number" if not (np.isfinite(f_hi) and np.isfinite(f_lo)) else
+               f"{(1.0 + f_lo) * case.track_load:.6g} N already at a sinkage of {lo:.3g} m")
+            + f" (shear law {law.keys[0]} = {law.cohesion:.6g} Pa, {law.keys[1]} = "
+            f"{law.angle:g} deg; wheel_radius = {r:g} m, wheel_spacing = "
+            f"{tr.wheel_spacing:g} m): check these values")
+    return float(brentq(excess, lo, hi, xtol=1e-12 * r))
 
 
 def _coarse_slips(k):
@@ -321,7 +336,8 @@ class WheeledProblem:
     z0 : float
         the starting sinkage, the level track carrying its load [m]
     zs : float
-        ``max(z0, 1e-6)``, the scale of the sinkage residuals [m]
+        :attr:`z0` (at least the smallest normal double), the scale of the
+        sinkage residuals and of the difference steps [m]
     scale : ndarray
         ``(zs, zs, W_t)``: the scales of the unknowns [m, m, N]
 
@@ -369,7 +385,7 @@ class WheeledProblem:
         self.fixed_tilt = None if tr.tilt is None else np.sin(np.radians(tr.tilt))
         self.what = f"{model} track ({mode} sinkage)"
         self.z0 = self.level_sinkage()
-        self.zs = max(self.z0, 1e-6)
+        self.zs = max(self.z0, np.finfo(float).tiny)
         self.scale = np.array([self.zs, self.zs, case.track_load])
 
     @property
@@ -391,9 +407,12 @@ class WheeledProblem:
         p : ndarray
             the pressure at its nodes [Pa]
         """
-        if self.rigid:
-            return _rigid_state(self.case, self.slip[idx], z[:, 0], z[:, 1], self.rule)
-        return _flexible_state(self.case, self.slip[idx], z[:, 0], z[:, 1], self.rule)
+        # values that overflow (a wheel spacing of 1e308 m) come out inf or NaN without a
+        # RuntimeWarning: the solver takes them for no solution and says so (SolverError)
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore", under="ignore"):
+            if self.rigid:
+                return _rigid_state(self.case, self.slip[idx], z[:, 0], z[:, 1], self.rule)
+            return _flexible_state(self.case, self.slip[idx], z[:, 0], z[:, 1], self.rule)
 
     def valid(self, z):
         """Mask ``(k,)`` of the sinkages ``z`` ``(k, 2)`` [m] that have a geometry.
@@ -769,7 +788,7 @@ def solve_free_tilt(problem: WheeledProblem):
         y, wrong = _solve_tilt_choice(problem, y, tilt ^ wrong, y0)
     if np.any(wrong):
         raise SolverError(f"{problem.what}: no consistent tilt (level or rear-down) at slip = "
-                          f"{float(i[wrong][0]):.6g}")
+                          f"{float(i[wrong][0]):.6g}", slips=i[wrong])
     return y
 
 
