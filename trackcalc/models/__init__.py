@@ -9,13 +9,22 @@ can carry the track at all), :mod:`.results` (what a model returns),
 (:func:`sweep` and :func:`contact_profile` over every model; the ends of
 each stretch of contact, :func:`contact_ends`; :func:`contact_solution`, the
 profile, its ends and the sweep's row from one solve; :func:`track_outline`,
-the whole track of a solved state, for drawing).
+the whole track of a solved state, for drawing), :mod:`.outcome`
+(:func:`sweep_models`: every model that solves, and why and where the others
+fail; the status line's pull at 20 % slip and peak efficiency).
 They call the equations (:mod:`trackcalc.equations`) and know nothing of
 files, workbooks or widgets.
 """
 
 from .case import Case, Run, Soil, Track, Vehicle
 from .flat import trapezoidal_track, uniform_track
+from .outcome import (
+    ModelFailure,
+    SweepOutcome,
+    performance_summary,
+    performance_text,
+    sweep_models,
+)
 from .results import DIAGNOSTIC_COLUMNS, RESULT_COLUMNS
 from .sweep import (
     MODELS,
@@ -31,4 +40,5 @@ from .wheeled import flexible_track, rigid_track
 __all__ = ["Case", "Soil", "Vehicle", "Track", "Run", "uniform_track", "trapezoidal_track",
            "rigid_track", "flexible_track", "sweep", "contact_profile", "contact_ends",
            "contact_solution", "ContactSolution", "track_outline", "MODELS",
-           "RESULT_COLUMNS", "DIAGNOSTIC_COLUMNS"]
+           "RESULT_COLUMNS", "DIAGNOSTIC_COLUMNS", "sweep_models", "SweepOutcome",
+           "ModelFailure", "performance_summary", "performance_text"]

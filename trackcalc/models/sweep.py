@@ -37,7 +37,8 @@ from .flat import flat_nodes, linear_nodes, trapezoidal_track, uniform_track
 from .results import DIAGNOSTIC_COLUMNS, check_slip
 from .wheeled import flexible_track, rigid_track, solve_wheeled
 
-__all__ = ["sweep", "contact_profile", "MODELS", "solve_model", "result_columns",
+__all__ = ["sweep", "sweep_arguments", "contact_profile", "MODELS", "solve_model",
+           "result_columns",
            "contact_stretches", "contact_ends", "END_COLUMNS", "ContactSolution",
            "contact_solution", "track_outline"]
 
@@ -80,12 +81,53 @@ def sweep(case: Case, model="uniform", slip=None, sinkage=None) -> pd.DataFrame:
     >>> df["drawbar_pull_N"].round(1).tolist()
     [-19.2, 13752.4, 15122.1]
     """
+    names, i = sweep_arguments(case, model, slip)
+    frames = []
+    for name in names:
+        r = solve_model(case, name, i, sinkage)
+        frames.append(pd.DataFrame({"model": name, "slip": i, **result_columns(case, r, i)}))
+    return pd.concat(frames, ignore_index=True)
+
+
+def sweep_arguments(case: Case, model, slip=None):
+    """The model names and the slips of a sweep, checked: ``(names, slips)``.
+
+    Parameters
+    ----------
+    case : Case
+        the calculation case (its ``[run] slip`` where ``slip`` is None)
+    model : str or sequence of str
+        one model name or several [-]
+    slip : array_like, optional
+        slips in [0, 1], one-dimensional, at most
+        :data:`~trackcalc.models.case.MAX_SLIPS` [-]
+
+    Returns
+    -------
+    names : list of str
+    slips : ndarray
+
+    Raises
+    ------
+    InputError
+        for no model, an unknown model, a slip outside [0, 1], or too many
+        slips.
+
+    Examples
+    --------
+    >>> from trackcalc import default_case
+    >>> sweep_arguments(default_case(), "uniform", [0.0, 0.2])
+    (['uniform'], array([0. , 0.2]))
+    """
     try:
         names = [model] if isinstance(model, str) else list(model)
     except TypeError:
         names = [model]  # not a sequence: reported below as an unknown model
     if not names:
         raise InputError(f"model = {model!r} names no model; valid models: {', '.join(MODELS)}")
+    for name in names:
+        if not isinstance(name, str) or name not in MODELS:
+            raise InputError(f"unknown model {name!r}; valid models: {', '.join(MODELS)}")
     if slip is None:
         slip = case.run.slip
     i = np.atleast_1d(check_slip(slip))
@@ -94,13 +136,7 @@ def sweep(case: Case, model="uniform", slip=None, sinkage=None) -> pd.DataFrame:
     if i.size > MAX_SLIPS:
         raise InputError(f"slip has {i.size} values, more than a sweep takes: at most "
                          f"{MAX_SLIPS} (split a longer study into several sweeps)")
-    frames = []
-    for name in names:
-        if not isinstance(name, str) or name not in MODELS:
-            raise InputError(f"unknown model {name!r}; valid models: {', '.join(MODELS)}")
-        r = solve_model(case, name, i, sinkage)
-        frames.append(pd.DataFrame({"model": name, "slip": i, **result_columns(case, r, i)}))
-    return pd.concat(frames, ignore_index=True)
+    return names, i
 
 
 def solve_model(case: Case, model: str, slip, sinkage=None) -> dict:
