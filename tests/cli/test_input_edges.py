@@ -293,5 +293,5 @@ def test_the_command_line_names_the_case_file_of_a_model_error(case_file, capsys
                       ('k_phi = "1515.04 kN/m^(n+2)"', "k_phi = 1e9")])
     assert main(["run", str(path), "--model", "rigid"]) == 2
     err = capsys.readouterr().err.splitlines()[-1]
-    assert err == (f"trackcalc: error: {path}: [soil] n (the rigid track, eq. 4.19) = 3.5 is "
-                   "outside the valid range (0, 3)")
+    assert err == (f"trackcalc: error: {path}: rigid model: no result at any of the 25 slips: "
+                   "[soil] n (the rigid track, eq. 4.19) = 3.5 is outside the valid range (0, 3)")

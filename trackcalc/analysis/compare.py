@@ -8,6 +8,12 @@ is solved at the measured slips (:func:`~trackcalc.analysis.evaluate.model_value
 with the case's parameters and, where the records give a weight, that
 weight.  Residuals are *measured minus model*, so a negative bias means the
 model predicts more than was measured.
+
+A model that cannot be solved at some of the measured slips is not
+compared: its metrics would cover other points than the others' and could
+not be set beside them.  :func:`compare_traction` compares the others and
+reports it (:attr:`Comparison.failures`, and its line in
+:attr:`Comparison.evaluation`); only when no model solves does it raise.
 """
 
 from __future__ import annotations
@@ -17,9 +23,10 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-from ..core.errors import InputError
+from ..core.errors import InputError, SolverError, TrackcalcError
 from ..models.case import Case
-from ..models.sweep import MODELS, sweep
+from ..models.outcome import ModelFailure, model_rows
+from ..models.sweep import MODELS
 from .evaluate import QUANTITIES, model_values
 
 __all__ = ["Comparison", "compare_traction", "traction_points", "fit_metrics", "POINT_COLUMNS",
@@ -62,9 +69,13 @@ class Comparison:
         absolute residual [N] and R² [-]
     evaluation : dict of str to str
         model -> how it was solved at the measured slips, with the
-        interpolation error where it was interpolated [-]
+        interpolation error where it was interpolated; for a model not
+        compared, why [-]
     report : str
         the records' own report: rows read, kept, excluded and why [-]
+    failures : tuple of ModelFailure
+        the models asked for that could not be solved at some measured slip,
+        and so are not compared (not in :attr:`models`) [-]
     """
 
     case: Case
@@ -75,6 +86,7 @@ class Comparison:
     metrics: pd.DataFrame
     evaluation: dict = field(default_factory=dict)
     report: str = ""
+    failures: tuple = ()
 
     def summary(self) -> str:
         """The metrics as a readable table (kN), then how each model was solved.
@@ -272,23 +284,59 @@ def compare_traction(case: Case, records, models=None, *, exact=None) -> Compari
             raise InputError(f"unknown model {m!r}; valid models: {', '.join(MODELS)}")
     points = traction_points(records, case)
     quantities = tuple(pd.unique(points["quantity"]))
-    values, how = model_columns(points, case, models, exact=exact)
+    _weight_cases(case, points["weight_N"].to_numpy())  # a weight no model can take: raised
+    values, how, failures = {}, {}, []
     for m in models:
+        try:
+            v, h = model_columns(points, case, [m], exact=exact)
+        except TrackcalcError as exc:
+            failures.append(_point_failure(case, m, points, exc))
+            how[m] = f"not compared: {failures[-1].describe()}"
+            continue
+        values[m], how[m] = v[m], h[m]
+    if not values:  # nothing to compare: each model's reason, in one line
+        raise SolverError("; ".join(f.describe() for f in failures))
+    compared = [m for m in models if m in values]
+    for m in compared:
         points[f"{m}_N"] = values[m]
         points[f"{m}_residual_N"] = points["measured_N"] - values[m]
-    curves = model_curves(case, models, points)
+    curves = model_curves(case, compared, points)
     report = records.report() if hasattr(records, "report") else ""
-    return Comparison(case, tuple(models), quantities, points, curves,
-                      _metrics(points, models, quantities), how, report)
+    return Comparison(case, tuple(compared), quantities, points, curves,
+                      _metrics(points, compared, quantities), how, report, tuple(failures))
+
+
+def _point_failure(case: Case, model: str, points: pd.DataFrame, error) -> ModelFailure:
+    """Where and why ``model`` has no value at the measured slips (every weight of the records)."""
+    found = []
+    for w, cw in _weight_cases(case, points["weight_N"].to_numpy()).items():
+        slips = np.unique(points["slip"].to_numpy()[(points["weight_N"] == w).to_numpy()])
+        _, failure = model_rows(cw, model, slips)
+        if failure is not None:
+            found.append((w, failure))
+    every = np.unique(points["slip"].to_numpy(dtype=float))
+    if not found:  # the slips solve apart: the error was of all of them at once
+        return ModelFailure(model, str(error), tuple(getattr(error, "slips", ())), None,
+                            int(every.size), tuple(every.tolist()))
+    if len(found) == 1:
+        return found[0][1]
+    w, first = found[0]
+    failed = sorted({s for _, f in found for s in f.failed_slips})
+    return ModelFailure(model, f"{first.reason} (weight {w / 1e3:.6g} kN)", tuple(failed),
+                        None, int(every.size), tuple(every.tolist()))
 
 
 def model_curves(case: Case, models, points: pd.DataFrame) -> pd.DataFrame:
-    """Each model's drawbar pull and tractive effort over the records' slips, per weight."""
+    """Each model's drawbar pull and tractive effort over the records' slips, per weight.
+
+    A slip of the curve that a model does not solve has no point (the curve
+    is drawn, not compared).
+    """
     slips = _curve_slips(points)
     frames = []
     for w, cw in _weight_cases(case, points["weight_N"].to_numpy()).items():
         for m in models:
-            df = sweep(cw, m, slips)
+            df, _ = model_rows(cw, m, slips)
             frames.append(pd.DataFrame({"model": m, "weight_N": w, "slip": df["slip"],
                                         "drawbar_pull_N": df["drawbar_pull_N"],
                                         "tractive_effort_N": df["tractive_effort_N"]}))

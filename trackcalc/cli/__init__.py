@@ -82,7 +82,10 @@ def build_parser() -> argparse.ArgumentParser:
         description="Tractive performance of a rubber track on soft soil (thesis chapter IV).",
         epilog="Exit status: 0 when the command did its work (also when the reader of its "
                "output stops early, as `| head` does), 2 for an input, a file or an option "
-               "that cannot be used (one line on stderr, no output file written).")
+               "that cannot be used, or when no model could be solved (one line on stderr, "
+               "no output file written), 3 when some models (or some slips of a model) "
+               "failed and the others' results were printed and written (run, compare: a "
+               "line on stderr per failed model says why), 130 when interrupted.")
     parser.add_argument("--version", action="version", version=f"trackcalc {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     p = sub.add_parser("run", help="compute a case and print/write the results")
@@ -283,8 +286,9 @@ def main(argv=None) -> int:
     """Entry point of the ``trackcalc`` console script.
 
     Exit status 0 on success, 2 for an error the user can correct (one line
-    on stderr), 130 when interrupted (Ctrl-C or SIGTERM: no traceback, no
-    output file written or left half-written).
+    on stderr), 3 when some models failed and the others' results were
+    written (``run``, ``compare``), 130 when interrupted (Ctrl-C or SIGTERM:
+    no traceback, no output file written or left half-written).
     """
     previous = None
     try:

@@ -25,7 +25,8 @@ from ..iotools.atomic import OutputTransaction
 from ..iotools.load import load_case
 from .console import print_warnings, say
 
-__all__ = ["REPORT_SUFFIXES", "PLOT_SUFFIXES", "check_model", "parse_models", "parse_slip",
+__all__ = ["REPORT_SUFFIXES", "PLOT_SUFFIXES", "EXIT_SOME_FAILED", "check_model", "parse_models",
+           "parse_slip",
            "parse_slip_range", "load_case_arg",
            "with_file", "toml_target", "add_report_targets", "print_fit_warnings"]
 
@@ -34,6 +35,10 @@ REPORT_SUFFIXES = (".xlsx", ".csv", ".png", ".pdf", ".svg")
 
 #: The ``-o`` files that are pictures (they need matplotlib).
 PLOT_SUFFIXES = (".png", ".pdf", ".svg")
+
+#: Exit status of ``run`` and ``compare`` when some models (or some slips of a model) have
+#: no result and the others' results were printed and written.
+EXIT_SOME_FAILED = 3
 
 
 def parse_slip(text: str, option: str = "--slip") -> float:

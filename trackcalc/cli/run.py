@@ -7,6 +7,12 @@ to ``-o`` files: a CSV of the table or the calculation workbook.  With
 ``--samples N`` it adds the Monte Carlo bands of the case's uncertain values
 (printed, the CSV of the bands, a Bands sheet in the workbook), solved in a
 local pool (``--processes``) or on a dask cluster (``--scheduler``).
+
+A model that fails (at every slip or at some) does not stop the others
+(:func:`~trackcalc.models.outcome.sweep_models`): the table and the ``-o``
+files hold what was solved, a line on stderr says per failed model why and
+at which slips, and the exit status is 3 (2 when no model solved at any
+slip).
 """
 
 from __future__ import annotations
@@ -26,11 +32,11 @@ from ..iotools.casefile import default_case
 from ..iotools.load import load_case
 from ..iotools.workbook_reader import read_workbook
 from ..models.case import make_run
-from ..models.sweep import sweep
+from ..models.outcome import sweep_models
 from ..reports import workbook  # write_workbook looked up at each call (a test replaces it)
 from ..reports.bandsheet import bands_csv_text
 from ..reports.tables import format_bands, format_table
-from .common import parse_models, parse_slip_range
+from .common import EXIT_SOME_FAILED, parse_models, parse_slip_range
 from .console import is_terminal, print_warnings, say
 
 __all__ = ["cmd_run", "TERMINAL_ROWS"]
@@ -60,12 +66,18 @@ def cmd_run(args, outputs: OutputTransaction) -> int:
         start, stop, num = run.slip_start, run.slip_stop, run.slip_num
     label = "--slip " if args.slip else "[run] slip."
     case = replace(case, run=make_run(models, start, stop, num, label=label))
+    where = f"{args.case}: " if args.case else ""
     try:
-        df = sweep(case, models, case.run.slip, sinkage=args.sinkage)
-    except TrackcalcError as exc:  # a model's refusal: say which file it is about
+        outcome = sweep_models(case, models, case.run.slip, sinkage=args.sinkage)
+    except TrackcalcError as exc:  # what no model can take: say which file it is about
         if args.case and not str(exc).startswith(str(args.case)):
             raise type(exc)(f"{args.case}: {exc}") from None
         raise
+    df = outcome.frame
+    if df.empty:  # nothing could be computed: each model's reason, exit status 2
+        for failure in outcome.failures:
+            say(f"trackcalc: error: {where}{failure.describe()}", file=sys.stderr)
+        return 2
     say(f"trackcalc {__version__}: {case.origin}")
     say(f"soil: {case.soil.name or '(unnamed)'}; vehicle {case.vehicle.weight / 1e3:g} kN "
         f"on {case.vehicle.tracks} tracks")
@@ -76,20 +88,50 @@ def cmd_run(args, outputs: OutputTransaction) -> int:
             "-o results.csv, or pipe the output")
     else:
         say(format_table(df))
-    bands = _run_samples(args, case, models) if args.samples is not None else None
+    _report_outcome(outcome, where)
+    sampled = [m for m in models if outcome.failure(m) is None]
+    if args.samples is not None and len(sampled) < len(models):
+        say(f"trackcalc: warning: --samples: the bands leave out "
+            f"{', '.join(outcome.failed_models)}, which failed for the case itself",
+            file=sys.stderr)
+    bands = (_run_samples(args, case, sampled) if args.samples is not None and sampled
+             else None)
+    with warnings.catch_warnings(record=True) as caught:  # the sweep has said them once
+        warnings.simplefilter("always", PlausibilityWarning)
+        _write_outputs(args, outputs, case, models, node_slip, outcome, bands)
+    said = {str(w) for w in outcome.warnings}
+    print_warnings([w for w in caught if str(w.message) not in said], PlausibilityWarning)
+    for out in outputs.commit():
+        say(f"wrote {out}")
+    return EXIT_SOME_FAILED if outcome.failures else 0
+
+
+def _report_outcome(outcome, where: str) -> None:
+    """The sweep's warnings and its failed models, one line each on stderr."""
+    for w in outcome.warnings:
+        say(f"trackcalc: warning: {where}{w}", file=sys.stderr)
+    for failure in outcome.failures:
+        say(f"trackcalc: warning: {where}{failure.describe()}", file=sys.stderr)
+    if outcome.failures:
+        say("trackcalc: warning: the table and the -o files hold what was solved (a slip "
+            "without a result has no row; the workbook's sheets of a model that failed say "
+            f"why); exit status {EXIT_SOME_FAILED}", file=sys.stderr)
+
+
+def _write_outputs(args, outputs: OutputTransaction, case, models, node_slip, outcome,
+                   bands) -> None:
+    """Fill every ``-o`` target: the workbook, the bands' CSV or the table's CSV."""
+    df = outcome.frame
     for out in outputs:
         if out.suffix.lower() == ".xlsx":
             outputs.write(out, lambda tmp: workbook.write_workbook(
                 case, tmp, models=models, slip=case.run.slip, node_slip=node_slip,
-                sinkage=args.sinkage, results=df, bands=bands))
+                sinkage=args.sinkage, results=df, bands=bands, failures=outcome.failures))
         elif bands is not None:  # a CSV of a sampled run is the band table
             text = bands_csv_text(bands)
             outputs.write(out, lambda tmp, text=text: tmp.write_text(text, encoding="utf-8"))
         else:
             outputs.write(out, lambda tmp: df.to_csv(tmp, index=False, float_format="%.10g"))
-    for out in outputs.commit():
-        say(f"wrote {out}")
-    return 0
 
 
 class _Progress:

@@ -5,17 +5,23 @@
 K,c_a`` calibrates case keys to them (issue 11).  Both write ``-o`` reports:
 a workbook, the points as CSV, a plot; fit-traction also the calibrated
 values (``--toml``) and the whole calibrated case (``--case-toml``).
+
+A model that cannot be solved at the measured slips is left out of a
+comparison of several (a line on stderr says why and where; exit status 3);
+when it is the only model, or the model fit-traction calibrates, that is
+the error (exit status 2).
 """
 
 from __future__ import annotations
 
 import shlex
+import sys
 import warnings
 from pathlib import Path
 
 from ..analysis.calibrate import LOSSES, calibrate_traction
 from ..analysis.compare import compare_traction
-from ..core.errors import CaseFileError, TrackcalcError
+from ..core.errors import CaseFileError, PlausibilityWarning, TrackcalcError
 from ..core.units import to_si
 from ..core.version import __version__
 from ..iotools.atomic import OutputTransaction
@@ -27,6 +33,7 @@ from ..reports.fieldbook import (
     write_traction_workbook,
 )
 from .common import (
+    EXIT_SOME_FAILED,
     PLOT_SUFFIXES,
     add_report_targets,
     check_model,
@@ -36,7 +43,7 @@ from .common import (
     toml_target,
     with_file,
 )
-from .console import say
+from .console import print_warnings, say
 
 try:  # the plots of -o OUT.png/.pdf/.svg need matplotlib, an optional extra
     from .figures import save_traction_plot
@@ -78,16 +85,33 @@ def cmd_compare(args, outputs: OutputTransaction) -> int:
     models = parse_models(args.model) if args.model else list(case.run.models)
     say(f"trackcalc {__version__}: compare {case.origin} with {args.records}")
     rec = _read_records(args)
-    try:
-        comparison = compare_traction(case, rec, models, exact=args.exact)
-    except TrackcalcError as exc:
-        raise with_file(exc, args.case) from None
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", PlausibilityWarning)
+        try:
+            comparison = compare_traction(case, rec, models, exact=args.exact)
+        except TrackcalcError as exc:
+            raise with_file(exc, args.case) from None
+    _print_once(caught)
     say()
     say(comparison.summary())
+    for failure in comparison.failures:
+        say(f"trackcalc: warning: {args.case}: {failure.describe()}; the other models are "
+            f"compared (exit status {EXIT_SOME_FAILED})", file=sys.stderr)
     _write_reports(outputs, comparison)
     for out in outputs.commit():
         say(f"wrote {out}")
-    return 0
+    return EXIT_SOME_FAILED if comparison.failures else 0
+
+
+def _print_once(caught) -> None:
+    """The models' plausibility warnings among ``caught``, each once (the others passed on)."""
+    seen, once = set(), []
+    for w in caught:
+        key = (w.category, str(w.message))
+        if key not in seen:
+            seen.add(key)
+            once.append(w)
+    print_warnings(once, PlausibilityWarning)
 
 
 def _parse_force(text: str, option: str) -> float:
@@ -130,6 +154,7 @@ def cmd_fit_traction(args, outputs: OutputTransaction) -> int:
     say("after calibration:")
     say(fit.calibrated.summary())
     print_fit_warnings(caught)
+    _print_once([w for w in caught if issubclass(w.category, PlausibilityWarning)])
     if out_toml is not None or out_case is not None:
         header = ("Made by: trackcalc " + " ".join(shlex.quote(a) for a in args.argv),)
         for target, make in ((out_toml, traction_fit_toml), (out_case, traction_case_toml)):

@@ -51,7 +51,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ...core.errors import CaseFileError
+from ...core.errors import CaseFileError, TrackcalcError
 from ...core.parameters import MODEL_NAMES, SINKAGE_MODES
 from ...iotools.atomic import write_atomic
 from ...iotools.workbook_format import (
@@ -85,7 +85,7 @@ __all__ = [
 
 
 def build_workbook(case: Case, models=None, slip=None, node_slip=0.2, sinkage=None,
-                   results=None) -> Book:
+                   results=None, failures=()) -> Book:
     """Build the calculation workbook in memory (see :func:`write_workbook`).
 
     Returns
@@ -95,12 +95,20 @@ def build_workbook(case: Case, models=None, slip=None, node_slip=0.2, sinkage=No
         recalculation (``checks``) and the stated tolerance of each node sheet.
     """
     from openpyxl import Workbook
+    from openpyxl.styles import Font
 
     node_slip = check_node_slip(node_slip)
     if sinkage is not None and sinkage not in SINKAGE_MODES:
         raise CaseFileError(f"sinkage = {sinkage!r} is not one of {', '.join(SINKAGE_MODES)}")
+    failed = {f.model: f for f in failures or ()}
     if results is not None:
         names = list(dict.fromkeys(results["model"]))
+        if failed:  # the models asked for, those that failed everywhere too
+            asked = (list(failed) if models is None else
+                     [models] if isinstance(models, str) else list(models))
+            names += [m for m in asked if m in failed and m not in names]
+            if models is not None:
+                names = [m for m in asked if m in names]
         df = results.reset_index(drop=True)
     else:
         if models is None:
@@ -113,6 +121,10 @@ def build_workbook(case: Case, models=None, slip=None, node_slip=0.2, sinkage=No
             raise CaseFileError(f"unknown model {m!r}; valid models: {', '.join(MODEL_NAMES)}")
     frames = {m: df[df["model"] == m].reset_index(drop=True) for m in names}
     slips = frames[names[0]]["slip"].to_numpy(dtype=float)
+    if failed:  # a failed model has no rows at some slips: the sweep is the one asked for
+        frames = {m: f for m, f in frames.items() if not f.empty}
+        slips = np.unique(df["slip"].to_numpy(dtype=float) if slip is None
+                          else np.asarray(slip, dtype=float))
     run = make_run(names, float(np.min(slips)), float(np.max(slips)), int(slips.size))
     sinkage_note = ""
     track = case.track
@@ -142,14 +154,33 @@ def build_workbook(case: Case, models=None, slip=None, node_slip=0.2, sinkage=No
         ws_u = wb.create_sheet(SHEET_TITLES["uniform"])
         uniform_layout = write_uniform(w, ws_u, case, frames["uniform"])
         sheets.append(ws_u.title)
+    elif "uniform" in failed:
+        _write_not_computed(wb.create_sheet(SHEET_TITLES["uniform"]), failed["uniform"])
     book = Book(wb, w.checks, w.tolerances)
     if node_slip is not None:
         for m in ("trapezoidal", "rigid", "flexible"):
             if m in frames:
                 ws_n = wb.create_sheet(SHEET_TITLES[m])
-                write_node_sheet(w, ws_n, case, m, node_slip, sinkage)
+                try:
+                    write_node_sheet(w, ws_n, case, m, node_slip, sinkage)
+                except TrackcalcError as exc:
+                    if m not in failed:  # a model that solved the sweep: the export fails
+                        raise
+                    wb.remove(ws_n)
+                    _write_not_computed(wb.create_sheet(SHEET_TITLES[m]), failed[m],
+                                        f"has no node table: the model has no solution at "
+                                        f"the node slip {node_slip:g} ({exc})")
+                    continue
                 sheets.append(SHEET_TITLES[m])
+            elif m in failed:
+                _write_not_computed(wb.create_sheet(SHEET_TITLES[m]), failed[m])
     blocks = write_results(w, ws_res, case, frames, uniform_layout)
+    if failed:
+        row = ws_res.max_row + 2
+        ws_res.cell(row=row, column=1, value="Models without a result at some slips (no "
+                    "rows there in the tables above):").font = Font(bold=True)
+        for k, f in enumerate(failed.values(), start=1):
+            ws_res.cell(row=row + k, column=1, value=f.describe())
     write_charts(ws_chart, ws_res, blocks)
     ws_data = wb.create_sheet("Data")
     write_data(w, ws_data, df)
@@ -159,8 +190,24 @@ def build_workbook(case: Case, models=None, slip=None, node_slip=0.2, sinkage=No
     return book
 
 
+def _write_not_computed(ws, failure, detail=None) -> None:
+    """A model's sheet that says why it holds no numbers (the model failed)."""
+    from openpyxl.styles import Alignment, Font
+
+    ws["A1"] = f"{ws.title}: not computed"
+    ws["A1"].font = Font(bold=True, size=14)
+    ws["A3"] = failure.describe()
+    if detail:
+        ws["A4"] = f"This sheet {detail}"
+    ws["A6"] = ("The other models' sheets hold their results; the Results sheet lists what "
+                "failed. Change the inputs the message names and export again.")
+    ws.column_dimensions["A"].width = 120
+    for cell in ("A3", "A4", "A6"):
+        ws[cell].alignment = Alignment(wrap_text=True, vertical="top")
+
+
 def write_workbook(case: Case, path, models=None, slip=None, node_slip=0.2, sinkage=None,
-                   results=None, bands=None) -> Path:
+                   results=None, bands=None, failures=()) -> Path:
     """Write the calculation workbook of a case to an ``.xlsx`` file, atomically.
 
     Parameters
@@ -182,6 +229,12 @@ def write_workbook(case: Case, path, models=None, slip=None, node_slip=0.2, sink
     results : pandas.DataFrame, optional
         a sweep of this case (:func:`trackcalc.sweep`) to write instead of
         computing it; its models and slips then define the run [-]
+    failures : sequence of ModelFailure, optional
+        the models of ``results`` that failed at some slips
+        (:func:`trackcalc.models.sweep_models`): ``results`` has no rows
+        there; a model without any has a sheet that says why instead of
+        numbers, as has a node sheet whose slip it failed at, and the Results
+        sheet lists them [-]
     bands : Bands, optional
         Monte Carlo bands of the case (:func:`trackcalc.analysis.uncertainty.monte_carlo`):
         adds a Bands sheet and its chart before About
@@ -215,7 +268,7 @@ def write_workbook(case: Case, path, models=None, slip=None, node_slip=0.2, sink
     if p.is_dir():
         raise CaseFileError(f"cannot write {p}: it is a folder")
     book = build_workbook(case, models=models, slip=slip, node_slip=node_slip, sinkage=sinkage,
-                          results=results)
+                          results=results, failures=failures)
     if bands is not None:
         wb = book.workbook
         write_bands_sheet(wb, bands)
