@@ -599,11 +599,14 @@ def test_the_browsers_rounding_changes_nothing(notebook, tmp_path):
 
 
 def test_the_flexible_explorer_shows_the_notebooks_drawbar_pull():
-    """Notebook 04's explorer showed 12.10 kN (exit ratio 0.33) instead of 12.08 (1/3)."""
+    """Notebook 04's explorer showed 12.10 kN (exit ratio 0.33) instead of 12.08 (1/3) at 60 %.
+
+    The status line gives the pull at 20 % slip (issue 17): 10.45 kN with 0.33, 10.43 with 1/3.
+    """
     ex = ModelExplorer(trackcalc.default_case(), **NOTEBOOK_EXPLORERS["04"])
     try:
         _echo(ex)
-        assert "flexible 12.08 kN" in ex.status.value
+        assert "flexible 10.43 kN;" in ex.status.value
         assert ex.controls["exit_ratio"].value == 1 / 3
         assert ex.controls["exit_ratio"].box.value == "0.333333"
     finally:

@@ -39,7 +39,7 @@ import numpy as np
 
 from ..core.errors import InputError, TrackcalcError
 from ..core.parameters import parameter
-from ..models import contact_solution, sweep
+from ..models import contact_solution, performance_summary, performance_text, sweep
 from ..reports.workbook import EXPLORER_MARK, write_workbook
 from .canvas import LiveFigure, follow_lines, live_canvas_available, use_interactive_backend
 from .controls import (
@@ -726,13 +726,8 @@ class ModelExplorer(Explorer):
         moved = self._moves()
         what = ("Starting case" if not moved else "Changed from the starting case: " + "; ".join(
             f"{label} {a} → {b}{unit}" for _key, label, a, b, unit in moved))
-        parts = []
-        for model in self.models:
-            rows = df[df["model"] == model]
-            k = int(np.argmax(rows["drawbar_pull_N"].to_numpy()))
-            parts.append(f"{model} {rows['drawbar_pull_N'].iloc[k] / 1e3:.2f} kN at "
-                         f"{100 * rows['slip'].iloc[k]:.1f} % slip")
-        text = f"✓ {html.escape(what)}. Largest drawbar pull: {'; '.join(parts)}."
+        summary = performance_text(performance_summary(df))  # at 20 % slip, and the peak
+        text = f"✓ {html.escape(what)}. {html.escape(summary[:1].upper() + summary[1:])}."
         limited = df[df["drive_limited"]]
         if not limited.empty:
             text += (f" The friction drive limits the tractive effort above "
