@@ -36,13 +36,13 @@ if TYPE_CHECKING:  # the names below are imported on first use (__getattr__)
     from .iotools.casefile import default_case, default_case_text, parse_case
     from .iotools.load import load_case
     from .iotools.traction import read_traction_records
-    from .models import MODELS, RESULT_COLUMNS, Case, contact_profile, sweep
+    from .models import MODELS, RESULT_COLUMNS, Case, contact_profile, sweep, sweep_models
 
 __all__ = [
     "Case", "default_case", "default_case_text", "load_case", "parse_case", "sweep",
-    "contact_profile", "MODELS", "RESULT_COLUMNS", "read_traction_records", "compare_traction",
-    "calibrate_traction", "TrackcalcError", "InputError", "CaseFileError", "SolverError",
-    "PlausibilityWarning", "__version__",
+    "sweep_models", "contact_profile", "MODELS", "RESULT_COLUMNS", "read_traction_records",
+    "compare_traction", "calibrate_traction", "TrackcalcError", "InputError", "CaseFileError",
+    "SolverError", "PlausibilityWarning", "__version__",
 ]
 
 #: Public names that live in the layers below, and the module of each: they are
@@ -59,6 +59,7 @@ _LAZY = {
     "RESULT_COLUMNS": "models",
     "contact_profile": "models",
     "sweep": "models",
+    "sweep_models": "models",
     "read_traction_records": "iotools.traction",
     "compare_traction": "analysis",
     "calibrate_traction": "analysis",
