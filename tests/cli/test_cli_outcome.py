@@ -65,6 +65,8 @@ def test_run_shows_the_models_that_solve_and_says_why_one_does_not(heavy_tractor
     assert sheet["A3"].value.startswith("trapezoidal model: no result at any of the 25 slips")
     results = [c.value for c in wb["Results"]["A"] if isinstance(c.value, str)]
     assert any(v.startswith("trapezoidal model: no result") for v in results)
+    assert wb["Results"]["E1"].value == "No result: trapezoidal (25 of 25 slips); why: below " \
+                                        "the tables"  # on the printed page
     # the workbook reads back with every model asked for, the failing one too
     code, out, err = run_main("run", book)
     assert code == 3 and "trapezoidal model: no result" in err

@@ -64,6 +64,7 @@ from ...iotools.workbook_format import (
 from ...models.case import Case, make_run
 from ...models.sweep import sweep
 from ..bandsheet import write_bands_sheet
+from ..sheetlayout import page_setup
 from .cells import EXACT_RTOL, Book, Check, Writer
 from .inputs import EXPLORER_MARK, write_inputs, write_uncertainty  # noqa: F401 - ui uses the mark
 from .node_sheets import PRINT_NODES, SHEET_TITLES, write_node_sheet
@@ -175,7 +176,10 @@ def build_workbook(case: Case, models=None, slip=None, node_slip=0.2, sinkage=No
             elif m in failed:
                 _write_not_computed(wb.create_sheet(SHEET_TITLES[m]), failed[m])
     blocks = write_results(w, ws_res, case, frames, uniform_layout)
-    if failed:
+    if failed:  # a line on the printed page, the reasons below the tables
+        ws_res.cell(row=1, column=5, value="No result: " + ", ".join(
+            f"{f.model} ({len(f.failed_slips)} of {f.n_slips} slips)" for f in failed.values())
+            + "; why: below the tables").font = Font(bold=True)
         row = ws_res.max_row + 2
         ws_res.cell(row=row, column=1, value="Models without a result at some slips (no "
                     "rows there in the tables above):").font = Font(bold=True)
@@ -201,9 +205,10 @@ def _write_not_computed(ws, failure, detail=None) -> None:
         ws["A4"] = f"This sheet {detail}"
     ws["A6"] = ("The other models' sheets hold their results; the Results sheet lists what "
                 "failed. Change the inputs the message names and export again.")
-    ws.column_dimensions["A"].width = 120
+    ws.column_dimensions["A"].width = 110
     for cell in ("A3", "A4", "A6"):
         ws[cell].alignment = Alignment(wrap_text=True, vertical="top")
+    page_setup(ws, "A1:A6")  # one landscape page, the column's width on it
 
 
 def write_workbook(case: Case, path, models=None, slip=None, node_slip=0.2, sinkage=None,
