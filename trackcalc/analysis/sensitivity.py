@@ -122,6 +122,7 @@ DRIVE_KEYS = ("track.pretension", "track.drive_friction", "track.wrap_angle")
 
 #: The ``source`` of a key's step: the case's sd, or :data:`DEFAULT_STEP` of its value.
 CASE_SD = "case sd"
+#: The ``source`` of a key moved by :data:`DEFAULT_STEP` of its value (no sd in the case).
 TEN_PERCENT = f"{100 * DEFAULT_STEP:g} % of value"
 
 #: A swing below this share of the largest at its slip counts as none (the notes) [-].

@@ -5,7 +5,7 @@ fails, as an API should: a caller that asked for four models and gets three
 has to know.  A user who asked for four wants the three that solve, and to
 be told why the fourth did not.  :func:`sweep_models` gives both: a
 :class:`SweepOutcome` whose ``frame`` holds the rows of every model at the
-slips it solves (the same rows, bit for bit, as :func:`sweep` gives for a
+slips it solves (the same rows, bit for bit, as :func:`~trackcalc.models.sweep.sweep` gives for a
 model that solves everywhere) and whose ``failures`` say, per model that
 failed, why, at which slips, and from which slip on it solves
 (:class:`ModelFailure`).  It also returns the warnings a user should see
