@@ -107,10 +107,12 @@ def load_case_arg(path):
     return case
 
 
-def with_file(exc: TrackcalcError, path) -> TrackcalcError:
-    """The error of a model or a fit, with the case file it is about in front."""
+def with_file(exc: TrackcalcError, path, *named) -> TrackcalcError:
+    """The error of a model or a fit, with the case file it is about in front (unless it
+    starts with that file or one of ``named``, a records file it is about instead)."""
     text = str(exc)
-    return type(exc)(text if text.startswith(str(path)) else f"{path}: {text}")
+    about = any(text.startswith(str(p)) for p in (path, *named))
+    return type(exc)(text if about else f"{path}: {text}")
 
 
 def toml_target(args, outputs: OutputTransaction):
@@ -135,7 +137,8 @@ def add_report_targets(args, outputs: OutputTransaction, suffixes=REPORT_SUFFIXE
 
 
 def print_fit_warnings(caught):
-    """The fits' warnings among ``caught``, each once, as one line on stderr."""
+    """The fits' warnings among ``caught`` (and their implausible values), each once, as one
+    line on stderr."""
     for msg in dict.fromkeys(str(w.message) for w in caught
-                             if issubclass(w.category, FitWarning)):
+                             if issubclass(w.category, (FitWarning, PlausibilityWarning))):
         say(f"trackcalc: warning: {msg}", file=sys.stderr)

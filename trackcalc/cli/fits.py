@@ -5,6 +5,12 @@ to plate-sinkage records (section 4.2), ``trackcalc fit-shear FILE.csv
 [--surface rubber|steel] [--toml OUT.toml]`` fits K and c_a, delta (or c,
 phi) to shear-plate records (section 4.3).  Both print the estimates with
 their intervals and write the fitted ``[soil]`` table as ``{ value, sd }``.
+
+A fitted value that no case file takes (a negative delta or c_a, from a
+shear stress that falls as the normal pressure rises) is printed with its
+warning, but not written to ``--toml``: the command then ends with one error
+line, exit status 2, and no file (a snippet that ``trackcalc run`` refuses
+is no soil).
 """
 
 from __future__ import annotations
@@ -12,6 +18,7 @@ from __future__ import annotations
 import warnings
 
 from ..core.errors import CaseFileError
+from ..core.parameters import parameter
 from ..core.version import __version__
 from ..fitting import SURFACES
 from ..iotools.atomic import OutputTransaction
@@ -37,6 +44,17 @@ def _fit_header(args, command, what):
             "comments; [correlation]: the fit's correlations.",
             "Merge into the [soil] and [correlation] tables of a case file (docs/case-file.md, "
             "Uncertain values)."]
+
+
+def _check_soil_values(soil, out) -> None:
+    """Refuse to write to ``--toml`` a fitted value outside its key's valid range."""
+    for key, value in soil.items():
+        p = parameter("soil", key)
+        if not p.within(value):
+            raise CaseFileError(f"--toml {out} not written: the fitted [soil] {key} = "
+                                f"{value:.6g} {p.unit} is outside the valid range "
+                                f"{p.range_text()} {p.unit} of a case file (see the warnings "
+                                "above; check the records)")
 
 
 def cmd_fit_sinkage(args, outputs: OutputTransaction) -> int:
@@ -70,6 +88,7 @@ def cmd_fit_sinkage(args, outputs: OutputTransaction) -> int:
                 f"kN/m^(n+1), k_phi = {t['k_phi'] / 1e3:.6g} kN/m^(n+2)")
     print_fit_warnings(caught)
     if out is not None:
+        _check_soil_values(fit.soil, out)
         n_sizes = len(set(records.width.tolist()))
         text = fit_soil_toml(fit, _fit_header(
             args, "fit-sinkage", f"k_c, k_phi, n jointly over {n_sizes} plate sizes by "
@@ -111,6 +130,7 @@ def cmd_fit_shear(args, outputs: OutputTransaction) -> int:
         f"{k} = {v:.6g}" for k, v in fit.soil.items()) + " (SI, degrees)")
     print_fit_warnings(caught)
     if out is not None:
+        _check_soil_values(fit.soil, out)
         what = ("rubber on soil (eqs. 4.1, 4.2)" if args.surface == "rubber"
                 else "soil on soil, steel grousers (eqs. 2.6, 2.11)")
         text = fit_soil_toml(fit, _fit_header(

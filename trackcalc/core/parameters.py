@@ -17,12 +17,12 @@ from dataclasses import dataclass
 from typing import Any
 
 from .errors import InputError
-from .units import SI_UNITS, parse_number, to_si
+from .units import SI_UNITS, likely_units, parse_number, to_si
 
 __all__ = ["Parameter", "PARAMETERS", "FIT_QUANTITIES", "MODEL_NAMES", "FLAT_MODELS",
            "WHEELED_MODELS", "SINKAGE_MODES",
            "EXIT_RULES", "SHEAR_LAWS", "INTERNAL_RESISTANCE_RULES", "spec", "parameter", "by_key",
-           "display_unit"]
+           "display_unit", "implausible"]
 
 #: The flat track models: a pressure distribution over a flat contact of length L.
 FLAT_MODELS = ("uniform", "trapezoidal")
@@ -577,6 +577,55 @@ def display_unit(name, unit):
     except KeyError:
         return unit, 1.0
     return q.display_unit, q.scale
+
+
+#: What the values of each table are compared with, in a plausibility warning.
+_REAL = {"soil": "soils", "vehicle": "vehicles", "track": "tracks"}
+
+
+def implausible(p: Parameter, value, si_value, label: str, suggest: bool = True) -> str | None:
+    """The warning for a valid value far outside the key's typical range, or None.
+
+    The one wording of a :class:`~trackcalc.core.errors.PlausibilityWarning`:
+    the case-file reader judges the values a user typed, the fits the values
+    they found (``suggest=False``: a fitted value has no unit to correct, the
+    fit's caller names the record column instead).
+
+    Parameters
+    ----------
+    p : Parameter
+        the key's registry entry (its ``typical`` range, units) [-]
+    value : float, int or str
+        the value as written [-]
+    si_value : float
+        the value in SI, as read [SI]
+    label : str
+        how the message names the key, e.g. ``"[track] width"`` [-]
+    suggest : bool, optional
+        add the units that would put ``value`` in the typical range
+        (:func:`~trackcalc.core.units.likely_units`): ``did you mean "400 mm"?`` [-]
+
+    Examples
+    --------
+    >>> implausible(parameter("track", "width"), 400, 400.0, "[track] width")
+    '[track] width = 400 m is far outside real tracks (0.1-2 m): did you mean "400 mm"?'
+    >>> implausible(parameter("track", "width"), "400 mm", 0.4, "[track] width") is None
+    True
+    >>> implausible(parameter("soil", "K"), 25.0, 25.0, "fitted [soil] K", suggest=False)
+    'fitted [soil] K = 25 m is far outside real soils (0.2-200 mm)'
+    """
+    if p.typical is None or not isinstance(si_value, float) or si_value == 0.0:
+        return None  # zero, where valid, is deliberate: no cohesion, no pretension
+    lo, hi = p.typical
+    if lo <= si_value <= hi:
+        return None
+    unit = "" if p.si_unit in ("", "-") else f" {p.si_unit}"
+    shown = value.strip() if isinstance(value, str) else f"{si_value:g}{unit}"
+    d_unit = "" if p.display_unit in ("", "-") else f" {p.display_unit}"
+    span = f"{p.to_display(lo):g}-{p.to_display(hi):g}{d_unit}"
+    fixes = likely_units(value, p.kind, si_value, lo, hi) if suggest else []
+    hint = (": did you mean " + " or ".join(f'"{f}"' for f in fixes) + "?") if fixes else ""
+    return f"{label} = {shown} is far outside real {_REAL.get(p.table, p.table)} ({span}){hint}"
 
 
 _BY_TABLE_KEY = {(p.table, p.key): p for p in PARAMETERS + FIT_QUANTITIES}

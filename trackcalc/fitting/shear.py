@@ -56,6 +56,7 @@ from .statistics import (
     fit_statistics,
     label_prefix,
     solve_least_squares,
+    warn_implausible,
 )
 
 __all__ = [
@@ -515,7 +516,7 @@ def _mean_K(values, confidence, label):
 
 
 def fit_shear(record, normal_pressure, displacement, shear_stress, surface="rubber",
-              method="peaks", confidence=0.95):
+              method="peaks", confidence=0.95, hint=None):
     r"""Fit shear records: K and the peak of each, then the Coulomb line (eqs. 2.6, 2.11, 4.1, 4.2).
 
     Parameters
@@ -538,10 +539,24 @@ def fit_shear(record, normal_pressure, displacement, shear_stress, surface="rubb
         follows, after Wong), or the joint fit [-]
     confidence : float, optional
         level of the intervals, in (0, 1) [-]
+    hint : callable, optional
+        ``hint(key, value)``: a sentence for the warning of an implausible
+        fitted value (:func:`~trackcalc.fitting.statistics.warn_implausible`),
+        or None; the record readers name the column unit that would make it
+        real [-]
 
     Returns
     -------
     ShearFit
+
+    Warns
+    -----
+    PlausibilityWarning
+        for a value of :attr:`ShearFit.soil` far outside real soils (the
+        registry's typical span): displacements in mm in a
+        ``displacement_m`` column give a K of metres, with a fine R².
+    FitWarning
+        as the fits of each record, the line and the joint fit.
 
     Raises
     ------
@@ -600,4 +615,5 @@ def fit_shear(record, normal_pressure, displacement, shear_stress, surface="rubb
         soil = dict(line.soil)
         if surface == "rubber":
             soil["K"] = k_mean["K"]
+    warn_implausible(soil, hint=hint)
     return ShearFit(surface, records, line, k_mean, joint, method, soil)

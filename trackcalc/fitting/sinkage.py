@@ -54,6 +54,7 @@ from .statistics import (
     fit_statistics,
     label_prefix,
     solve_least_squares,
+    warn_implausible,
 )
 
 __all__ = [
@@ -472,7 +473,7 @@ class SinkageFit:
     soil: dict
 
 
-def fit_sinkage(plate, sinkage, pressure, width, joint=True, confidence=0.95):
+def fit_sinkage(plate, sinkage, pressure, width, joint=True, confidence=0.95, hint=None):
     """Fit every plate of a bevameter data set, then k_c, k_phi, n jointly (eq. 2.1).
 
     Parameters
@@ -489,10 +490,24 @@ def fit_sinkage(plate, sinkage, pressure, width, joint=True, confidence=0.95):
         also fit k_c, k_phi, n jointly (needs two or more plate sizes) [-]
     confidence : float, optional
         level of the intervals, in (0, 1) [-]
+    hint : callable, optional
+        ``hint(key, value)``: a sentence for the warning of an implausible
+        fitted value (:func:`~trackcalc.fitting.statistics.warn_implausible`),
+        or None; the record readers name the column unit that would make it
+        real [-]
 
     Returns
     -------
     SinkageFit
+
+    Warns
+    -----
+    PlausibilityWarning
+        for a fitted k_phi or n far outside real soils (the registry's typical
+        span): pressures in kPa in a ``pressure_Pa`` column give a k_phi a
+        thousand times too small, with a fine R².
+    FitWarning
+        as the fits of each plate and :func:`fit_bekker`.
 
     Raises
     ------
@@ -549,4 +564,5 @@ def fit_sinkage(plate, sinkage, pressure, width, joint=True, confidence=0.95):
             ks.append(float(zn @ p[sel] / (zn @ zn)))  # fit_pressure_sinkage(..., n=n)
         k_c, k_phi = bekker_two_plate(sizes[0], ks[0], sizes[1], ks[1])
         two = {"k_c": float(k_c), "k_phi": float(k_phi), "n": float(n)}
+    warn_implausible(result.soil, hint=hint)
     return SinkageFit(plates, result, two, dict(result.soil))

@@ -35,8 +35,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import optimize, stats
 
-from ..core.errors import InputError, SolverError, check_range
-from ..core.parameters import display_unit
+from ..core.errors import InputError, PlausibilityWarning, SolverError, check_range
+from ..core.parameters import display_unit, implausible, parameter
 
 __all__ = [
     "FitWarning",
@@ -45,6 +45,7 @@ __all__ = [
     "solve_least_squares",
     "check_confidence",
     "label_prefix",
+    "warn_implausible",
 ]
 
 #: Registry key of the quantity a fit observes, by its SI unit: the pressure on a
@@ -246,9 +247,70 @@ def label_prefix(label):
     return f"{label}: " if label else ""
 
 
+def warn_implausible(values, label="", hint=None, table="soil") -> list[str]:
+    """Warn of fitted values far outside real soils (vehicles, tracks): the registry's span.
+
+    A fit reports what it finds and clips nothing; but a fitted value that no
+    real soil has (a k_phi of 1.5 kN/m^(n+2), a K of 25 m) nearly always
+    means records in another unit than their column says, and the fit's R²
+    does not show it.  Each such value gets one
+    :class:`~trackcalc.core.errors.PlausibilityWarning`, worded as the
+    case-file reader words its own (:func:`~trackcalc.core.parameters.implausible`).
+
+    Parameters
+    ----------
+    values : dict
+        fitted values by case key, SI (degrees for angles); keys the registry
+        does not know, or that have no typical span, are not judged [-]
+    label : str, optional
+        what was fitted, in front of each message [-]
+    hint : callable, optional
+        ``hint(key, value)``: a sentence added to the message, or None (the
+        record readers name the column unit that would make the value real) [-]
+
+    A value outside the key's valid range (a negative δ) is not judged here:
+    the fit warns of it itself, and no case file takes it.
+    table : str, optional
+        the case table of the keys (``"soil"``; a calibration's keys name
+        their own, ``"track.internal_loss"``) [-]
+
+    Returns
+    -------
+    list of str
+        the messages issued
+
+    Examples
+    --------
+    >>> import warnings
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     _ = warn_implausible({"K": 25.0, "delta": 29.9})
+    >>> print(caught[0].message)
+    fitted [soil] K = 25 m is far outside real soils (0.2-200 mm)
+    """
+    out = []
+    for name, value in values.items():
+        t, _, key = name.rpartition(".")
+        try:
+            p = parameter(t or table, key)
+        except KeyError:
+            continue
+        if not p.within(value):  # outside the valid range: the fit's own warning says so
+            continue
+        note = implausible(p, float(value), float(value),
+                           f"{label_prefix(label)}fitted [{p.table}] {key}", suggest=False)
+        if note is None:
+            continue
+        extra = hint(key, float(value)) if hint is not None else None
+        out.append(note + (f"; {extra}" if extra else ""))
+    for msg in out:
+        warnings.warn(msg, PlausibilityWarning, stacklevel=3)
+    return out
+
+
 def fit_statistics(model, names, units, x, jac_nat, observed, fitted, confidence, label,
                    messages, observed_unit, ssr_weighted=None, soil=None, predict=None,
-                   gradient=None, log_interval=(), post=None):
+                   gradient=None, log_interval=(), post=None, distinct=None):
     """Assemble a FitResult from a solution and the Jacobian of the model there.
 
     Every least-squares fit of trackcalc reports through this one function
@@ -263,7 +325,12 @@ def fit_statistics(model, names, units, x, jac_nat, observed, fitted, confidence
     squares of that problem (default: of ``observed - fitted``).  Parameters
     listed in ``log_interval`` get the interval ``exp(ln x ± t se/x)``.
     ``post(x, se)`` returns further warning messages that need the standard
-    errors.  Every message is issued as a :class:`FitWarning`.
+    errors.  ``distinct``, where given, is the number of distinct points (the
+    others repeat one of them): with no more distinct points than parameters
+    the fit passes through them whatever the values, repeated rows are no
+    degrees of freedom, and the fit has no standard errors, as with too few
+    points (fifty copies of one row would otherwise claim a standard error of
+    0).  Every message is issued as a :class:`FitWarning`.
     """
     x = np.asarray(x, dtype=float)
     m = x.size
@@ -278,11 +345,20 @@ def fit_statistics(model, names, units, x, jac_nat, observed, fitted, confidence
     rmse = float(np.sqrt(ssr / n_points))
     cov = np.full((m, m), np.nan)
     s = np.nan
-    if dof < 1:
+    if distinct is not None and distinct <= m and n_points > distinct:
+        dof = distinct - m  # the repeated rows are no degrees of freedom
+        names_text = ", ".join(names)
+        messages.append(f"{label_prefix(label)}the {n_points} points hold only {distinct} "
+                        f"distinct point{'s' if distinct != 1 else ''} (the others repeat "
+                        f"{'them' if distinct != 1 else 'it'}) for {m} parameter"
+                        f"{'s' if m != 1 else ''}: the fit passes through "
+                        f"{'them' if distinct != 1 else 'it'} whatever the values, so the data "
+                        f"cannot identify {names_text}; no standard errors or intervals")
+    elif dof < 1:
         messages.append(f"{label_prefix(label)}{n_points} points for {m} parameters leave no "
                         "degree of freedom: the fit passes through the points and has no "
                         "standard errors or intervals (too few points)")
-    else:
+    if dof >= 1:
         s = float(np.sqrt(ssr_w / dof))
         scale = np.linalg.norm(jac_nat, axis=0)
         scale[scale == 0] = 1.0

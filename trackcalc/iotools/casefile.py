@@ -30,54 +30,14 @@ from typing import Any
 import numpy as np
 
 from ..core.errors import CaseFileError, InputError, PlausibilityWarning
-from ..core.parameters import Parameter
+from ..core.parameters import Parameter, implausible
 from ..core.parameters import spec as table_spec
-from ..core.units import likely_units, to_si
+from ..core.units import to_si
 from ..models.case import Case, Run, Soil, Track, Uncertainty, Vehicle, check_case, make_run
 from . import terrain
 from .datafiles import data_file
 
 __all__ = ["default_case", "parse_case", "default_case_text"]
-
-#: What the values of each table are compared with, in a plausibility warning.
-_REAL = {"soil": "soils", "vehicle": "vehicles", "track": "tracks"}
-
-
-def implausible(p: Parameter, value, si_value, label: str) -> str | None:
-    """The warning for a valid value far outside the key's typical range, or None.
-
-    Parameters
-    ----------
-    p : Parameter
-        the key's registry entry (its ``typical`` range, units) [-]
-    value : float, int or str
-        the value as written [-]
-    si_value : float
-        the value in SI, as read [SI]
-    label : str
-        how the message names the key, e.g. ``"[track] width"`` [-]
-
-    Examples
-    --------
-    >>> from trackcalc.core.parameters import parameter
-    >>> implausible(parameter("track", "width"), 400, 400.0, "[track] width")
-    '[track] width = 400 m is far outside real tracks (0.1-2 m): did you mean "400 mm"?'
-    >>> implausible(parameter("track", "width"), "400 mm", 0.4, "[track] width") is None
-    True
-    """
-    if p.typical is None or not isinstance(si_value, float) or si_value == 0.0:
-        return None  # zero, where valid, is deliberate: no cohesion, no pretension
-    lo, hi = p.typical
-    if lo <= si_value <= hi:
-        return None
-    unit = "" if p.si_unit in ("", "-") else f" {p.si_unit}"
-    shown = value.strip() if isinstance(value, str) else f"{si_value:g}{unit}"
-    d_unit = "" if p.display_unit in ("", "-") else f" {p.display_unit}"
-    span = f"{p.to_display(lo):g}-{p.to_display(hi):g}{d_unit}"
-    fixes = likely_units(value, p.kind, si_value, lo, hi)
-    hint = (": did you mean " + " or ".join(f'"{f}"' for f in fixes) + "?") if fixes else ""
-    return f"{label} = {shown} is far outside real {_REAL.get(p.table, p.table)} ({span}){hint}"
-
 
 #: z of a two-sided 95 % normal interval, Phi^-1(0.975): sd = (hi - lo) / (2 z).
 Z_95 = 1.959963984540054

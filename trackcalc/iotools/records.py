@@ -10,21 +10,28 @@ raises :class:`RecordFileError` naming the file, the line and the column.
 from __future__ import annotations
 
 import csv
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from ..core.errors import CaseFileError, InputError
+from ..core.parameters import parameter
 from ..core.units import parse_number
 from ..fitting import fit_shear, fit_sinkage
 
 __all__ = ["RecordFileError", "SinkageRecords", "ShearRecords", "read_sinkage_csv",
-           "read_shear_csv", "read_csv"]
+           "read_shear_csv", "read_csv", "unit_hint"]
 
 _LENGTH = {"m": 1.0, "cm": 1e-2, "mm": 1e-3}
 _PRESSURE = {"Pa": 1.0, "kPa": 1e3, "MPa": 1e6}
 
+#: The record column whose unit a fitted [soil] key is proportional to, and that
+#: column's units: pressures in kPa in a ``pressure_Pa`` column make k_c and k_phi
+#: a thousand times too small, displacements in mm in ``displacement_m`` a K of metres.
+_SCALES_WITH = {"k_c": ("pressure", _PRESSURE), "k_phi": ("pressure", _PRESSURE),
+                "c_a": ("shear_stress", _PRESSURE), "c": ("shear_stress", _PRESSURE),
+                "K": ("displacement", _LENGTH)}
 
 
 class RecordFileError(CaseFileError):
@@ -52,7 +59,9 @@ def read_csv(path, cut_rows: list | None = None):
     """Comments, header (line, names) and data rows (line, cells) of a CSV file.
 
     Lines starting with ``#`` are comments, blank lines are skipped; a field
-    may be quoted but not span lines, and a quote must be closed.  The
+    may be quoted but not span lines, and a quote must be closed.  A UTF-8
+    byte-order mark (Excel's "CSV UTF-8") is skipped, and lines may end in
+    LF, CRLF or a lone CR (an old Mac's files): only these end a line.  The
     separator is a comma, or a semicolon where the header has semicolons and
     no commas (the CSV of a European spreadsheet, whose numbers then carry
     decimal commas).
@@ -81,7 +90,10 @@ def read_csv(path, cut_rows: list | None = None):
         raise RecordFileError(p, None, None, "the file is not UTF-8 text") from None
     comments, header, rows = [], None, []
     delimiter = ","
-    for number, line in enumerate(text.splitlines(), start=1):
+    # CRLF (Windows), CR (old Mac) and LF end a line, nothing else: str.splitlines would
+    # also break at a form feed or U+2028 inside a cell
+    lines = text.replace("\r\n", "\n").replace("\r", "\n").split("\n")
+    for number, line in enumerate(lines, start=1):
         stripped = line.strip()
         if not stripped:
             continue
@@ -174,6 +186,46 @@ class RecordColumns:
         return value * factor
 
 
+def unit_hint(path, columns):
+    """The ``hint`` of a fit of records (:func:`trackcalc.fitting.fit_sinkage`, ``fit_shear``).
+
+    ``hint(key, value)`` names the unit of the record column that would put
+    an implausible fitted value among real soils: ``sample.csv: column
+    pressure_Pa in kPa? (pressure_kPa would give k_phi = 1515 kN/m^(n+2))``.
+
+    Parameters
+    ----------
+    path : str
+        the record file [-]
+    columns : dict
+        quantity -> the name of its column in the file, e.g.
+        ``{"pressure": "pressure_Pa"}`` [-]
+
+    Examples
+    --------
+    >>> hint = unit_hint("s.csv", {"displacement": "displacement_m"})
+    >>> hint("K", 25.0)
+    's.csv: column displacement_m in mm? (displacement_mm would give K = 25 mm)'
+    """
+
+    def hint(key, value):
+        if key not in _SCALES_WITH or _SCALES_WITH[key][0] not in columns:
+            return None
+        quantity, units = _SCALES_WITH[key]
+        column = columns[quantity]
+        unit = column[len(quantity) + 1:]
+        p = parameter("soil", key)
+        lo, hi = p.typical
+        for other, factor in units.items():
+            v = value * factor / units[unit]
+            if other != unit and lo <= v <= hi:
+                return (f"{path}: column {column} in {other}? ({quantity}_{other} would give "
+                        f"{key} = {p.to_display(v):.6g} {p.display_unit})")
+        return f"{path}: check the unit of column {column}"
+
+    return hint
+
+
 def _line_range(lines):
     return f"{lines[0]}-{lines[-1]}" if len(lines) > 1 else lines[0]
 
@@ -205,6 +257,9 @@ class SinkageRecords:
         the file's comment lines (source, units) [-]
     size_columns : tuple of str
         the columns that gave the plate sizes [-]
+    columns : dict
+        quantity -> its column in the file (``{"sinkage": "sinkage_mm",
+        "pressure": "pressure_kPa"}``), for the warnings of a fit [-]
     """
 
     path: str
@@ -216,6 +271,7 @@ class SinkageRecords:
     line: np.ndarray
     comments: tuple = ()
     size_columns: tuple = ()
+    columns: dict = field(default_factory=dict)
 
     @property
     def plates(self) -> list[str]:
@@ -232,10 +288,13 @@ class SinkageRecords:
         sel = np.isin(self.plate, plates)
         return SinkageRecords(self.path, self.plate[sel], self.shape[sel], self.width[sel],
                               self.sinkage[sel], self.pressure[sel], self.line[sel],
-                              self.comments, self.size_columns)
+                              self.comments, self.size_columns, dict(self.columns))
 
     def fit(self, joint=True, confidence=0.95):
         """Fit the records: :func:`trackcalc.fitting.fit_sinkage`.
+
+        A fitted value far outside real soils is warned of with the unit of
+        the column that would make it real (:func:`unit_hint`).
 
         Raises
         ------
@@ -245,7 +304,7 @@ class SinkageRecords:
         if joint:
             _require_plate_sizes(self, 2)
         return fit_sinkage(self.plate, self.sinkage, self.pressure, self.width, joint=joint,
-                           confidence=confidence)
+                           confidence=confidence, hint=unit_hint(self.path, self.columns))
 
     def to_frame(self):
         """The records as a pandas DataFrame (SI units)."""
@@ -371,7 +430,7 @@ def read_sinkage_csv(path, min_plate_sizes=1) -> SinkageRecords:
         np.array(out["width"]), np.array(out["sinkage"]), np.array(out["pressure"]),
         np.array(out["line"], dtype=int), comments,
         tuple(c for c in (w_col and w_col[1], l_col and l_col[1], r_col and r_col[1])
-              if c in used))
+              if c in used), {"sinkage": z_col[1], "pressure": p_col[1]})
     _require_plate_sizes(records, min_plate_sizes)
     return records
 
@@ -400,6 +459,9 @@ class ShearRecords:
         line of the file each point comes from [-]
     comments : tuple of str
         the file's comment lines (source, units) [-]
+    columns : dict
+        quantity -> its column in the file (``{"displacement":
+        "displacement_mm", ...}``), for the warnings of a fit [-]
     """
 
     path: str
@@ -409,6 +471,7 @@ class ShearRecords:
     shear_stress: np.ndarray
     line: np.ndarray
     comments: tuple = ()
+    columns: dict = field(default_factory=dict)
 
     @property
     def records(self) -> list[str]:
@@ -416,10 +479,14 @@ class ShearRecords:
         return list(dict.fromkeys(self.record.tolist()))
 
     def fit(self, surface="rubber", method="peaks", confidence=0.95):
-        """Fit the records: :func:`trackcalc.fitting.fit_shear`."""
+        """Fit the records: :func:`trackcalc.fitting.fit_shear`.
+
+        A fitted value far outside real soils is warned of with the unit of
+        the column that would make it real (:func:`unit_hint`).
+        """
         return fit_shear(self.record, self.normal_pressure, self.displacement,
                          self.shear_stress, surface=surface, method=method,
-                         confidence=confidence)
+                         confidence=confidence, hint=unit_hint(self.path, self.columns))
 
     def to_frame(self):
         """The records as a pandas DataFrame (SI units)."""
@@ -519,6 +586,8 @@ def read_shear_csv(path) -> ShearRecords:
             out[key].append(value)
     return ShearRecords(str(p), np.array(out["record"], dtype=str), np.array(out["p"]),
                         np.array(out["j"]), np.array(out["tau"]),
-                        np.array(out["line"], dtype=int), comments)
+                        np.array(out["line"], dtype=int), comments,
+                        {"normal_pressure": p_col[1], "displacement": j_col[1],
+                         "shear_stress": t_col[1]})
 
 
