@@ -11,7 +11,9 @@ minus model, in newtons) with scipy's ``least_squares``, optionally with a
 robust loss.  It reports estimates, standard errors, intervals, the
 correlation matrix, R² and RMSE as the bevameter fits do
 (:class:`~trackcalc.fitting.FitResult`), and warns where the data cannot
-identify a parameter.
+identify a parameter, and of a calibrated value far outside real soils,
+vehicles and tracks (a :class:`~trackcalc.core.errors.PlausibilityWarning`,
+from the registry's typical spans, as for a case file).
 
 Standard errors
 ---------------
@@ -35,7 +37,9 @@ so they separate only with runs at different loads); the records all below
 the knee of the curve (the shear has not developed: the peak is
 extrapolated) or all far beyond it (K is not seen); an estimate on a bound
 of its valid range; a parameter the records do not depend on at all; a
-relative standard error above :data:`RELATIVE_SE_LIMIT`.
+relative standard error above :data:`RELATIVE_SE_LIMIT`; records with no more
+distinct points (slip, weight, quantity) than free keys, whose repeated rows
+would otherwise claim a standard error of zero (no standard errors then).
 """
 
 from __future__ import annotations
@@ -49,7 +53,7 @@ from scipy import optimize
 
 from ..core.errors import InputError, SolverError
 from ..core.parameters import spec
-from ..fitting.statistics import FitResult, FitWarning, fit_statistics
+from ..fitting.statistics import FitResult, FitWarning, fit_statistics, warn_implausible
 from ..models.case import Case
 from ..models.sweep import MODELS
 from .compare import Comparison, compare_traction, model_columns, traction_points
@@ -490,21 +494,25 @@ def calibrate_traction(case: Case, records, model: str, free, *, loss="linear",
     single_load = points["weight_N"].nunique() == 1
     names = [p.key for _, p in resolved]
     units = [p.si_unit for _, p in resolved]
+    # repeated rows (one row 50 times) are no new points: the fit has no standard errors
+    # unless the records hold more distinct points than free keys
+    distinct = len(points[["slip", "weight_N", "quantity"]].drop_duplicates())
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", FitWarning)
         fit = fit_statistics(f"{model} model calibrated to traction records", names, units, x,
                              jac_nat * np.sqrt(w)[:, None], observed, fitted, confidence,
                              "", messages, "N", ssr_weighted=float(np.sum(w * counts * r_n**2)),
-                             predict=None)
+                             predict=None, distinct=distinct)
     base_msgs = [str(c.message) for c in caught if issubclass(c.category, FitWarning)]
     extra = _identifiability(case, qualified, names, x, fit, points, lo_hi, jac_nat,
                              single_load, scale)
-    all_msgs = tuple(dict.fromkeys(base_msgs + extra))
-    fit = dataclasses.replace(fit, warnings=all_msgs)
     for msg in extra:
         warnings.warn(msg, FitWarning, stacklevel=2)
     for msg in base_msgs:
         warnings.warn(msg, FitWarning, stacklevel=2)
+    implausible = warn_implausible(dict(zip(qualified, x, strict=True)))  # as case files do
+    all_msgs = tuple(dict.fromkeys(base_msgs + extra + implausible))
+    fit = dataclasses.replace(fit, warnings=all_msgs)
     calibrated_case = case_at(x)
     calibrated = compare_traction(calibrated_case, records, [model], exact=exact)
     return TractionFit(model, tuple(qualified), fit, calibrated_case, start, calibrated, loss,

@@ -23,7 +23,7 @@ from ..models.sweep import MODELS, sweep
 from .evaluate import QUANTITIES, model_values
 
 __all__ = ["Comparison", "compare_traction", "traction_points", "fit_metrics", "POINT_COLUMNS",
-           "METRIC_COLUMNS"]
+           "METRIC_COLUMNS", "FORCE_WEIGHT_LIMIT"]
 
 #: Columns of :attr:`Comparison.points` before the model columns.
 POINT_COLUMNS = ["test", "line", "slip", "weight_N", "quantity", "measured_N"]
@@ -32,6 +32,11 @@ POINT_COLUMNS = ["test", "line", "slip", "weight_N", "quantity", "measured_N"]
 METRIC_COLUMNS = ["model", "quantity", "test", "n", "rmse_N", "bias_N", "mae_N", "r_squared"]
 
 _CURVE_SLIPS = 121  # slips of the model curves drawn over the records
+
+#: A measured force beyond this many times the vehicle weight is refused: no track
+#: pulls or pushes a thousand times its weight (a light robot on a sticky clay reaches
+#: tens of times), so such records are garbled or in another unit than their column [-].
+FORCE_WEIGHT_LIMIT = 1000.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -113,6 +118,14 @@ def traction_points(records, case: Case) -> pd.DataFrame:
     pandas.DataFrame
         the columns of :data:`POINT_COLUMNS`, one row per point and measured
         quantity, points without a value for a quantity left out of it
+
+    Raises
+    ------
+    InputError
+        for records with no measured force, or with a force beyond
+        :data:`FORCE_WEIGHT_LIMIT` times the vehicle weight (garbled
+        records, or a column in another unit than its name says): one line
+        naming the file, the line, the quantity and its value.
     """
     slip = np.asarray(records.slip, dtype=float)
     weight = np.full(slip.shape, float(case.vehicle.weight))
@@ -125,8 +138,10 @@ def traction_points(records, case: Case) -> pd.DataFrame:
             continue
         f = np.asarray(records.forces[q], dtype=float)
         if records.per_track.get(q, False):
-            f = f * case.vehicle.tracks
-        keep = np.isfinite(f)
+            with np.errstate(over="ignore"):  # beyond the float range: refused below
+                f = f * case.vehicle.tracks
+        keep = ~np.isnan(f)  # NaN: no value of this quantity in the row (another is kept)
+        _check_forces(records, q, f, weight, keep)
         frames.append(pd.DataFrame({
             "test": np.asarray(records.test)[keep], "line": np.asarray(records.line)[keep],
             "slip": slip[keep], "weight_N": weight[keep], "quantity": q,
@@ -137,6 +152,22 @@ def traction_points(records, case: Case) -> pd.DataFrame:
     if points.empty:
         raise InputError("the records hold no point with a measured force")
     return points
+
+
+def _check_forces(records, quantity, force, weight, keep):
+    """Refuse a force that no vehicle of that weight measures (or an infinite one)."""
+    with np.errstate(all="ignore"):  # a weight of 0 or less is refused with the cases
+        ratio = np.where(weight > 0, np.abs(force) / weight, 0.0)
+    bad = keep & (~np.isfinite(force) | ~(ratio <= FORCE_WEIGHT_LIMIT))
+    if bad.any():
+        i = int(np.flatnonzero(bad)[np.argmax(ratio[bad])])
+        path = getattr(records, "path", "")
+        line = int(np.asarray(records.line)[i])
+        raise InputError(
+            f"{path + ': ' if path else ''}line {line}: {quantity} = {force[i] / 1e3:.6g} kN "
+            f"is more than {FORCE_WEIGHT_LIMIT:g} times the vehicle weight "
+            f"({weight[i] / 1e3:.6g} kN): not a measurement of this vehicle; check the "
+            "column's unit")
 
 
 def _weight_cases(case: Case, weights):
@@ -174,9 +205,14 @@ def fit_metrics(measured, model):
     """
     y = np.asarray(measured, dtype=float)
     r = y - np.asarray(model, dtype=float)
-    sst = float(np.sum((y - y.mean()) ** 2)) if y.size else 0.0
-    ssr = float(r @ r)
-    return {"n": int(y.size), "rmse_N": float(np.sqrt(ssr / y.size)) if y.size else np.nan,
+    # sums of squares of values scaled by the largest: no overflow for forces near 1e154 N
+    scale = float(max(np.max(np.abs(y), initial=0.0), np.max(np.abs(r), initial=0.0)))
+    scale = scale if 0 < scale < np.inf else 1.0
+    ys, rs = y / scale, r / scale
+    sst = float(np.sum((ys - ys.mean()) ** 2)) if y.size else 0.0
+    ssr = float(rs @ rs)
+    return {"n": int(y.size),
+            "rmse_N": scale * float(np.sqrt(ssr / y.size)) if y.size else np.nan,
             "bias_N": float(r.mean()) if y.size else np.nan,
             "mae_N": float(np.abs(r).mean()) if y.size else np.nan,
             "r_squared": 1.0 - ssr / sst if sst > 0 else np.nan}

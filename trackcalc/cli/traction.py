@@ -15,7 +15,7 @@ from pathlib import Path
 
 from ..analysis.calibrate import LOSSES, calibrate_traction
 from ..analysis.compare import compare_traction
-from ..core.errors import CaseFileError, TrackcalcError
+from ..core.errors import CaseFileError, PlausibilityWarning, TrackcalcError
 from ..core.units import to_si
 from ..core.version import __version__
 from ..iotools.atomic import OutputTransaction
@@ -36,7 +36,7 @@ from .common import (
     toml_target,
     with_file,
 )
-from .console import say
+from .console import print_warnings, say
 
 try:  # the plots of -o OUT.png/.pdf/.svg need matplotlib, an optional extra
     from .figures import save_traction_plot
@@ -48,7 +48,10 @@ __all__ = ["cmd_compare", "cmd_fit_traction"]
 
 def _read_records(args):
     """The traction records of ``args.records``, the runs of ``--test`` only, report printed."""
-    rec = read_traction_records(args.records, duplicates=args.duplicates)
+    with warnings.catch_warnings(record=True) as caught:  # slip fractions in slip_pct
+        warnings.simplefilter("always", PlausibilityWarning)
+        rec = read_traction_records(args.records, duplicates=args.duplicates)
+    print_warnings(caught, PlausibilityWarning)
     if args.test:
         rec = rec.select([t.strip() for t in args.test.split(",") if t.strip()])
     say(rec.report())
@@ -81,7 +84,7 @@ def cmd_compare(args, outputs: OutputTransaction) -> int:
     try:
         comparison = compare_traction(case, rec, models, exact=args.exact)
     except TrackcalcError as exc:
-        raise with_file(exc, args.case) from None
+        raise with_file(exc, args.case, args.records) from None
     say()
     say(comparison.summary())
     _write_reports(outputs, comparison)
@@ -121,7 +124,7 @@ def cmd_fit_traction(args, outputs: OutputTransaction) -> int:
                                      f_scale=f_scale, bins=args.bins,
                                      confidence=args.confidence, exact=args.exact)
         except TrackcalcError as exc:
-            raise with_file(exc, args.case) from None
+            raise with_file(exc, args.case, args.records) from None
     say()
     say(fit.summary())
     say()

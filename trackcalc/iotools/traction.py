@@ -15,16 +15,18 @@ from __future__ import annotations
 
 import math
 import re
+import warnings
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
 
-from ..core.errors import InputError
+from ..core.errors import InputError, PlausibilityWarning
 from ..core.units import parse_number
 from .records import RecordColumns, RecordFileError, read_csv
 
-__all__ = ["TractionRecords", "read_traction_records", "FORCE_QUANTITIES"]
+__all__ = ["TractionRecords", "read_traction_records", "FORCE_QUANTITIES",
+           "SLIP_PCT_AS_FRACTION"]
 
 #: Measured force quantities a file may hold (vehicle totals, or per track).
 FORCE_QUANTITIES = ("drawbar_pull", "tractive_effort")
@@ -37,6 +39,14 @@ _OPTIONAL = {  # quantity -> units -> SI factor
     "weight": {"N": 1.0, "kN": 1e3},
 }
 _SHOWN_LINES = 5  # line numbers shown per kind in the report
+
+#: A ``slip_pct`` column whose every slip is at most this many percent most likely holds
+#: fractions (Excel's percent format shows 5 % and stores 0.05): warned of [%].
+SLIP_PCT_AS_FRACTION = 1.0
+
+
+#: The kind of a value too large for a float once converted to SI (``1e306`` kN).
+_OVERFLOW = "beyond the range of a float once in SI"
 
 
 def _first_lines(lines, shown=_SHOWN_LINES):
@@ -331,6 +341,14 @@ def read_traction_records(path, duplicates="keep") -> TractionRecords:
         slip column, no force column, an unknown unit, a quantity given
         twice, a header only, no usable row at all.
 
+    Warns
+    -----
+    PlausibilityWarning
+        for a ``slip_pct`` column whose every slip is
+        :data:`SLIP_PCT_AS_FRACTION` % or less: most likely fractions (a
+        spreadsheet's percent format stores 5 % as 0.05), which would make
+        a calibrated K a hundred times too small with a fine R².
+
     Notes
     -----
     Lines starting with ``#`` are comments (say where the data come from);
@@ -356,7 +374,9 @@ def read_traction_records(path, duplicates="keep") -> TractionRecords:
     At least one force column is needed.  Other columns are ignored.  A row
     is excluded, and reported by kind with its line, for an empty, NaN,
     infinite or non-numeric slip, a slip below 0 (braking, a sensor offset)
-    or above 1, or no usable force at all.  A row that lacks one force but
+    or above 1, or no usable force at all; a value too large for a float
+    once converted to SI (``1e306`` kN) is unusable too, and counted under
+    its own kind.  A row that lacks one force but
     has another is kept for the other: the lacking value is NaN, and the row
     is flagged (``kept 1 row with missing drawbar_pull``); an unusable
     optional cell becomes NaN and is flagged too.  Per-track forces are kept
@@ -413,6 +433,9 @@ def read_traction_records(path, duplicates="keep") -> TractionRecords:
                 if f is None or isinstance(f, str):
                     lacking.append(f"{'missing' if f is None else 'non-numeric'} {q}")
                     f = math.nan
+                elif not math.isfinite(f * ff):  # 1e306 kN: finite as read, not in N
+                    lacking.append(f"{q} {_OVERFLOW}")
+                    f = math.nan
                 else:
                     f *= ff
                 forces[q] = f
@@ -445,6 +468,9 @@ def read_traction_records(path, duplicates="keep") -> TractionRecords:
                 elif cells[oi] not in (None, ""):
                     flagged.setdefault(f"NaN {q}", []).append(line)
                 v = math.nan
+            elif not math.isfinite(v * of):
+                flagged.setdefault(f"{q} {_OVERFLOW}", []).append(line)
+                v = math.nan
             else:
                 v *= of
             out_opt[q].append(v)
@@ -455,6 +481,13 @@ def read_traction_records(path, duplicates="keep") -> TractionRecords:
             out_force[q].append(f)
 
     n_rows = len(rows) + len(cut)
+    if slip_col[1] == "slip_pct" and out_slip \
+            and max(out_slip) <= SLIP_PCT_AS_FRACTION / 100:
+        shown = f"{100 * min(out_slip):.4g} % to {100 * max(out_slip):.4g} %"
+        warnings.warn(PlausibilityWarning(
+            f"{p}, column slip_pct: every slip is {SLIP_PCT_AS_FRACTION:g} % or less "
+            f"({shown}): fractions in a percent column (a spreadsheet's percent format "
+            "shows 5 % and stores 0.05)? Name the column slip for fractions"), stacklevel=2)
     if not out_slip:
         summary = "; ".join(f"{len(v)} with {k}" for k, v in excluded.items())
         lines = sorted([n for n, _ in rows] + cut)
