@@ -18,13 +18,25 @@ as it was.
   LibreOffice, a symbolic link, a read-only file.
 - :func:`remove_stale_temporaries`: the temporary files a killed run left
   beside a target, after :data:`STALE_TEMPORARY_S`.
+
+One temporary name pattern: a writer handed a temporary file of a
+transaction (the command line gives the workbook writer its ``-o``
+temporary) writes into it, rather than beside it through a temporary of its
+own, so that a run killed half-way (SIGKILL) leaves one ``.NAME.*.tmp*``
+file per target, which a later run removes.  A failure names the target,
+never the temporary file; and what a half-done writer leaves to fail again
+on its way out (openpyxl's ZipFile, closing itself on a full disk) is
+released here, quietly, since the error it met is already reported.
 """
 
 from __future__ import annotations
 
+import gc
 import os
+import sys
 import tempfile
 import time
+import traceback
 from pathlib import Path
 
 from ..core.errors import CaseFileError
@@ -72,7 +84,9 @@ def remove_stale_temporaries(path) -> None:
     """Remove what a killed run (SIGKILL, power loss) left beside ``path``: ``.NAME.*.tmp*``.
 
     Only files of that pattern, older than :data:`STALE_TEMPORARY_S`, so that a
-    run still writing the same target keeps its own.
+    run still writing the same target keeps its own; and the nested
+    ``..NAME.*.tmp*`` that versions before issue 17 left (a workbook writer's
+    temporary beside the command's).
 
     Parameters
     ----------
@@ -81,7 +95,8 @@ def remove_stale_temporaries(path) -> None:
     """
     out = Path(path)
     now = time.time()
-    for tmp in out.parent.glob(f".{out.name}.*.tmp*"):
+    stale = [*out.parent.glob(f".{out.name}.*.tmp*"), *out.parent.glob(f"..{out.name}.*.tmp*")]
+    for tmp in stale:
         try:
             if tmp.is_file() and now - tmp.stat().st_mtime > STALE_TEMPORARY_S:
                 tmp.unlink()
@@ -89,12 +104,58 @@ def remove_stale_temporaries(path) -> None:
             pass  # not ours to fight over: a file we cannot remove stays
 
 
-def _reserve(target: Path) -> Path:
-    """A new empty temporary file beside ``target``, ``.NAME.XXXXXXXX.tmpSUFFIX``."""
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=f".tmp{target.suffix}",
-                               dir=target.parent)
+#: The temporary files of the open transactions: a writer handed one writes into it.
+_RESERVED: set[str] = set()
+
+
+def _key(path) -> str:
+    return os.path.abspath(path)
+
+
+def _reserve(target: Path, option: str = "") -> Path:
+    """A new empty temporary file beside ``target``, ``.NAME.XXXXXXXX.tmpSUFFIX``.
+
+    Raises
+    ------
+    CaseFileError
+        when no file can be made in the folder, naming the target (after
+        ``option``, the command-line option that named it), not the temporary file
+    """
+    folder = target.parent if str(target.parent) else Path(".")
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=f".tmp{target.suffix}",
+                                   dir=folder)
+    except OSError as exc:
+        name = f"{option} {target}" if option else str(target)
+        raise CaseFileError(f"{name}: cannot write in folder {folder} "
+                            f"({exc.strerror or exc})") from None
     os.close(fd)
     return Path(tmp)
+
+
+def _release(exc: BaseException) -> None:
+    """Free what a failed writer left in the frames of ``exc``, ignoring what it raises then.
+
+    openpyxl's save leaves its ZipFile open when a write fails (a full disk);
+    collected later, the ZipFile closes itself, fails again, and Python prints
+    ``Exception ignored in ... Traceback`` after the error line.  Its frames
+    are cleared here, under a hook that drops what the finalisers raise: the
+    error they would repeat is the one being reported.
+    """
+    hook = sys.unraisablehook
+    sys.unraisablehook = lambda unraisable: None
+    try:
+        traceback.clear_frames(exc.__traceback__)
+        gc.collect()
+    finally:
+        sys.unraisablehook = hook
+
+
+def _named(exc: OSError, tmp: Path, target: Path) -> OSError:
+    """``exc``, naming ``target`` where it named the temporary file (or nothing)."""
+    if exc.filename not in (None, str(tmp)) or exc.errno is None:
+        return exc
+    return type(exc)(exc.errno, exc.strerror, str(target))
 
 
 def _file_mode() -> int:
@@ -142,6 +203,7 @@ class OutputTransaction:
 
     def __exit__(self, *exc):
         for tmp in self._staged.values():
+            _RESERVED.discard(_key(tmp))
             tmp.unlink(missing_ok=True)
         self._staged.clear()
 
@@ -190,12 +252,9 @@ class OutputTransaction:
             raise CaseFileError(f"{option} {out} is given twice")
         check_replaceable(out, option)
         remove_stale_temporaries(out)
-        try:
-            tmp = _reserve(out)
-        except OSError as exc:
-            raise CaseFileError(f"{option} {out}: cannot write in folder {folder} "
-                                f"({exc.strerror or exc})") from None
+        tmp = _reserve(out, option)
         self._staged[out] = tmp
+        _RESERVED.add(_key(tmp))
         return out
 
     def write(self, target: Path, write) -> None:
@@ -212,6 +271,7 @@ class OutputTransaction:
         try:
             write(tmp)
         except OSError as exc:
+            _release(exc)
             raise CaseFileError(f"cannot write {target}: {exc.strerror or exc}") from None
         except CaseFileError as exc:  # the workbook writer names the file it was given
             raise CaseFileError(str(exc).replace(str(tmp), str(target))) from None
@@ -255,6 +315,8 @@ class OutputTransaction:
             raise CaseFileError(f"cannot write {current}: {exc.strerror or exc}{removed}") \
                 from None
         finally:
+            for target in done:
+                _RESERVED.discard(_key(self._staged[target]))
             self._staged = {t: p for t, p in self._staged.items() if t not in done}
         return done
 
@@ -266,6 +328,9 @@ def write_atomic(path, write) -> Path:
     is removed and an existing file at ``path`` is left untouched.  The
     target is checked first (:func:`check_replaceable`), and temporary files
     that killed runs left beside it are removed (:func:`remove_stale_temporaries`).
+    A ``path`` that is itself the temporary file of an open
+    :class:`OutputTransaction` is written directly: the transaction renames
+    it, and no second temporary file is made beside it.
 
     Parameters
     ----------
@@ -282,12 +347,12 @@ def write_atomic(path, write) -> Path:
     Raises
     ------
     CaseFileError
-        for a folder that does not exist, or a target that
-        :func:`check_replaceable` refuses
+        for a folder that does not exist or where no file can be made, or a
+        target that :func:`check_replaceable` refuses
     OSError
-        when the temporary file cannot be made or renamed; what ``write``
-        raises is passed on as it is (the callers name the file in their
-        messages)
+        when the content cannot be written or renamed, naming ``path`` (not
+        the temporary file); what else ``write`` raises is passed on as it is
+        (the callers name the file in their messages)
 
     Examples
     --------
@@ -299,6 +364,13 @@ def write_atomic(path, write) -> Path:
     '[soil]\\n'
     """
     path = Path(path)
+    if _key(path) in _RESERVED:  # a transaction's temporary file: it is renamed by the transaction
+        try:
+            write(path)
+        except OSError as exc:
+            _release(exc)
+            raise
+        return path
     folder = path.parent if str(path.parent) else Path(".")
     if not folder.is_dir():
         raise CaseFileError(f"cannot write {path}: folder {folder} does not exist")
@@ -308,6 +380,10 @@ def write_atomic(path, write) -> Path:
     try:
         write(tmp)
         _publish(tmp, path, _file_mode())
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        _release(exc)
+        raise _named(exc, tmp, path) from None
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise
