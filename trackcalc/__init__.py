@@ -20,16 +20,51 @@ layers below it (``docs/architecture.md``):
 This module is the public API on top of them.
 """
 
-from typing import TYPE_CHECKING
 
-from .core.errors import (
+def _quiet_interrupts_while_the_command_starts():
+    """Ctrl-C or SIGTERM while the ``trackcalc`` command starts: one line, exit status 130.
+
+    Until :func:`trackcalc.cli.main` takes over (it makes both a
+    KeyboardInterrupt and reports it), an interrupt would print a traceback
+    from whatever module was being imported.  Only in the command itself (the
+    console script, ``python -m trackcalc.cli``): a program or notebook that
+    imports trackcalc keeps Python's own Ctrl-C.  Before this line runs, the
+    interpreter's start-up is not trackcalc's (a SIGTERM then is the default,
+    silent death).
+    """
+    import os
+    import signal
+    import sys
+
+    name = os.path.splitext(os.path.basename(sys.argv[0]))[0] if sys.argv else ""
+    orig = list(getattr(sys, "orig_argv", ()))  # python -m trackcalc.cli ...
+    as_module = any(orig[i:i + 2] == ["-m", "trackcalc.cli"] for i in range(len(orig)))
+    if name not in ("trackcalc", "trackcalc-script") and not as_module:
+        return
+
+    def stop(signum, frame):  # nothing is written yet: no file to clean up
+        os.write(2, b"trackcalc: interrupted\n")
+        os._exit(130)
+
+    try:
+        signal.signal(signal.SIGINT, stop)
+        signal.signal(signal.SIGTERM, stop)
+    except (ValueError, OSError):  # not the main thread: nothing to do
+        pass
+
+
+_quiet_interrupts_while_the_command_starts()
+
+from typing import TYPE_CHECKING  # noqa: E402
+
+from .core.errors import (  # noqa: E402
     CaseFileError,
     InputError,
     PlausibilityWarning,
     SolverError,
     TrackcalcError,
 )
-from .core.version import __version__
+from .core.version import __version__  # noqa: E402
 
 if TYPE_CHECKING:  # the names below are imported on first use (__getattr__)
     from .analysis import calibrate_traction, compare_traction

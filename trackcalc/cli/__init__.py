@@ -279,20 +279,34 @@ def _terminate(signum, frame):  # SIGTERM ends the run as Ctrl-C does: temporari
     raise KeyboardInterrupt
 
 
+def _interrupts_raise() -> dict:
+    """Ctrl-C and SIGTERM raise KeyboardInterrupt from here on; the handlers they replace.
+
+    Until now (the imports of start-up) the command's own handler ended the
+    process with one line (``trackcalc/__init__.py``); from here an interrupt
+    is reported by :func:`main`, with the temporary files removed.
+    """
+    previous = {}
+    try:
+        for signum, handler in ((signal.SIGINT, signal.default_int_handler),
+                                (signal.SIGTERM, _terminate)):
+            previous[signum] = signal.signal(signum, handler)
+    except ValueError:  # not the main thread (a test harness): keep what there is
+        pass
+    return previous
+
+
 def main(argv=None) -> int:
     """Entry point of the ``trackcalc`` console script.
 
     Exit status 0 on success, 2 for an error the user can correct (one line
     on stderr), 130 when interrupted (Ctrl-C or SIGTERM: no traceback, no
-    output file written or left half-written).
+    output file written or left half-written; during start-up too).
     """
-    previous = None
-    try:
-        previous = signal.signal(signal.SIGTERM, _terminate)
-    except ValueError:  # not the main thread (a test harness): keep the default
-        pass
+    previous = {}
     try:
         try:
+            previous = _interrupts_raise()
             args = build_parser().parse_args(argv)
             args.argv = list(sys.argv[1:] if argv is None else argv)
             return run_command(args)
@@ -307,8 +321,8 @@ def main(argv=None) -> int:
             say(f"trackcalc: error: {where}{exc.strerror or exc}", file=sys.stderr)
             return 2
     finally:  # what is still buffered goes out now, where a closed pipe is handled
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
+        for signum, handler in previous.items():
+            if handler is not None:
+                signal.signal(signum, handler)
         flush(sys.stdout)
         flush(sys.stderr)
-
