@@ -14,7 +14,7 @@ import pytest
 
 from trackcalc import PlausibilityWarning
 from trackcalc.iotools.datafiles import sample_records
-from trackcalc.iotools.records import read_shear_csv, read_sinkage_csv
+from trackcalc.iotools.records import RecordFileError, read_shear_csv, read_sinkage_csv
 from trackcalc.iotools.traction import SLIP_PCT_AS_FRACTION, read_traction_records
 
 
@@ -137,3 +137,25 @@ def test_only_line_breaks_break_lines(tmp_path):
     rec = read_traction_records(path)
     assert rec.comments == ("logger \x0c export",)
     assert rec.tests == ["run\x851", "run\u20282"] and rec.excluded == {}
+
+
+@pytest.mark.parametrize("kind, column, cell", [
+    ("sinkage", "pressure_kPa", "1e300"), ("sinkage", "sinkage_mm", "1e12"),
+    ("shear-rubber", "shear_stress_kPa", "-1e300"), ("shear-rubber", "displacement_mm", "1e7")])
+def test_a_cell_no_bevameter_measures_is_refused(tmp_path, kind, column, cell):
+    # a pressure of 1e300 kPa leaked a numpy overflow warning from the fit (found by the
+    # fuzzer); beyond 1 km or 1 GPa a cell is no measurement: refused with its line
+    lines = sample_records(kind).read_text(encoding="utf-8").splitlines()
+    head = next(k for k, ln in enumerate(lines) if not ln.startswith("#"))
+    i = lines[head].split(",").index(column)
+    cells = lines[head + 3].split(",")
+    cells[i] = cell
+    lines[head + 3] = ",".join(cells)
+    path = tmp_path / "r.csv"
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    reader = read_sinkage_csv if kind == "sinkage" else read_shear_csv
+    with pytest.raises(RecordFileError) as err:
+        reader(path).fit()
+    msg = str(err.value)
+    assert msg.startswith(f"{path}, line {head + 4}, column {column}: ")
+    assert f"{cell} is beyond any bevameter record (more than 1" in msg and "\n" not in msg

@@ -21,10 +21,16 @@ from ..core.units import parse_number
 from ..fitting import fit_shear, fit_sinkage
 
 __all__ = ["RecordFileError", "SinkageRecords", "ShearRecords", "read_sinkage_csv",
-           "read_shear_csv", "read_csv", "unit_hint"]
+           "read_shear_csv", "read_csv", "unit_hint", "LARGEST_LENGTH", "LARGEST_PRESSURE"]
 
 _LENGTH = {"m": 1.0, "cm": 1e-2, "mm": 1e-3}
 _PRESSURE = {"Pa": 1.0, "kPa": 1e3, "MPa": 1e6}
+
+#: The largest length and pressure a bevameter record holds [m], [Pa]: beyond them a
+#: cell is no measurement (no plate is a kilometre wide or sinks or slides that far, a
+#: pressure above 1 GPa crushes rock), and the fits' sums of squares of such numbers
+#: would overflow; a cell beyond is refused, naming its line and column.
+LARGEST_LENGTH, LARGEST_PRESSURE = 1e3, 1e9
 
 #: The record column whose unit a fitted [soil] key is proportional to, and that
 #: column's units: pressures in kPa in a ``pressure_Pa`` column make k_c and k_phi
@@ -164,8 +170,12 @@ class RecordColumns:
     def index(self, name):
         return self.names.index(name) if name in self.names else None
 
-    def number(self, line, cells, column, what, lo=None, lo_open=False):
-        """The cell of ``column`` (index, name, factor) on a row, in SI, checked."""
+    def number(self, line, cells, column, what, lo=None, lo_open=False, largest=None):
+        """The cell of ``column`` (index, name, factor) on a row, in SI, checked.
+
+        ``lo`` (open with ``lo_open``) bounds the value as written; ``largest``, where
+        given, its magnitude in SI.
+        """
         i, name, factor = column
         text = cells[i]
         if text == "":
@@ -183,6 +193,11 @@ class RecordColumns:
         if lo is not None and (value <= lo if lo_open else value < lo):
             bound = f"> {lo:g}" if lo_open else f">= {lo:g}"
             raise RecordFileError(self.path, line, name, f"{what} must be {bound}, not {text}")
+        if largest is not None and not abs(value * factor) <= largest:
+            unit = "m" if largest == LARGEST_LENGTH else "Pa"
+            raise RecordFileError(self.path, line, name,
+                                  f"{what} {text} is beyond any bevameter record (more than "
+                                  f"{largest:g} {unit}): not a measurement")
         return value * factor
 
 
@@ -345,8 +360,9 @@ def read_sinkage_csv(path, min_plate_sizes=1) -> SinkageRecords:
     RecordFileError
         naming the file, the line and the column: a missing column, an
         unknown unit, an empty or non-numeric cell, a sinkage, plate size or
-        pressure that is not positive, a plate label whose size changes,
-        fewer plate sizes than ``min_plate_sizes``.
+        pressure that is not positive, or beyond any record
+        (:data:`LARGEST_LENGTH`, :data:`LARGEST_PRESSURE`), a plate label
+        whose size changes, fewer plate sizes than ``min_plate_sizes``.
 
     Notes
     -----
@@ -396,25 +412,29 @@ def read_sinkage_csv(path, min_plate_sizes=1) -> SinkageRecords:
             if r_col is None:
                 raise RecordFileError(p, header[0], "radius_<m|cm|mm>",
                                       f"missing column: line {line} is a circular plate")
-            b = cols.number(line, cells, r_col, "the plate radius", 0, lo_open=True)
+            b = cols.number(line, cells, r_col, "the plate radius", 0, lo_open=True,
+                            largest=LARGEST_LENGTH)
             used.add(r_col[1])
             size_text = f"r = {1e3 * b:.6g} mm"
         else:
             if w_col is None:
                 raise RecordFileError(p, header[0], "width_<m|cm|mm>",
                                       f"missing column: line {line} is a rectangular plate")
-            b = cols.number(line, cells, w_col, "the plate width", 0, lo_open=True)
+            b = cols.number(line, cells, w_col, "the plate width", 0, lo_open=True,
+                            largest=LARGEST_LENGTH)
             used.add(w_col[1])
             size_text = f"{1e3 * b:.6g} mm"
             if l_col is not None and cells[l_col[0]] != "":
-                length = cols.number(line, cells, l_col, "the plate length", 0, lo_open=True)
+                length = cols.number(line, cells, l_col, "the plate length", 0, lo_open=True,
+                                     largest=LARGEST_LENGTH)
                 used.add(l_col[1])
                 size_text += f" x {1e3 * length:.6g} mm"
                 b = min(b, length)
         label = cells[plate_i] if plate_i is not None and cells[plate_i] else \
             f"{shape} {size_text}"
-        z = cols.number(line, cells, z_col, "the sinkage", 0, lo_open=True)
-        pr = cols.number(line, cells, p_col, "the pressure", 0, lo_open=True)
+        z = cols.number(line, cells, z_col, "the sinkage", 0, lo_open=True, largest=LARGEST_LENGTH)
+        pr = cols.number(line, cells, p_col, "the pressure", 0, lo_open=True,
+                         largest=LARGEST_PRESSURE)
         if label in sizes_by_plate and sizes_by_plate[label][0] != (shape, b):
             column = r_col[1] if shape == "circle" else w_col[1]
             raise RecordFileError(p, line, column, f"plate {label!r} changes size or shape "
@@ -514,7 +534,9 @@ def read_shear_csv(path) -> ShearRecords:
     RecordFileError
         naming the file, the line and the column: a missing column, an
         unknown unit, an empty or non-numeric cell, a negative normal
-        pressure or displacement, a displacement that does not increase
+        pressure or displacement, a value beyond any record
+        (:data:`LARGEST_LENGTH`, :data:`LARGEST_PRESSURE`), a displacement
+        that does not increase
         within a record, a normal pressure that changes within a labelled
         record, a record whose rows are not together.
 
@@ -550,9 +572,10 @@ def read_shear_csv(path) -> ShearRecords:
     out = {k: [] for k in ("record", "p", "j", "tau", "line")}
     finished, current, last = set(), None, None  # last: (line, pressure, displacement)
     for line, cells in rows:
-        pressure = cols.number(line, cells, p_col, "the normal pressure", 0)
-        j = cols.number(line, cells, j_col, "the displacement", 0)
-        tau = cols.number(line, cells, t_col, "the shear stress")
+        pressure = cols.number(line, cells, p_col, "the normal pressure", 0,
+                               largest=LARGEST_PRESSURE)
+        j = cols.number(line, cells, j_col, "the displacement", 0, largest=LARGEST_LENGTH)
+        tau = cols.number(line, cells, t_col, "the shear stress", largest=LARGEST_PRESSURE)
         if test_i is not None:
             if cells[test_i] == "":
                 raise RecordFileError(p, line, "test", "empty cell: the record label is needed")
