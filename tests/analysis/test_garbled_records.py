@@ -95,3 +95,11 @@ def test_an_implausible_calibrated_value_is_warned_of(module_case):
     assert len(msgs) == 1 and msgs[0].startswith("fitted [soil] K = "), msgs
     assert "far outside real soils (0.2-200 mm)" in msgs[0]
     assert msgs[0] in cal.fit.warnings  # and the fit's summary lists it
+
+
+@pytest.mark.parametrize("confidence", [1.5, 0.0, 1.0, float("nan"), -0.5])
+def test_a_confidence_outside_0_1_is_refused(module_case, confidence):
+    # fit-traction --confidence 1.5 gave intervals of NaN and exit 0 (found by the fuzzer)
+    rec = records([0.1, 0.2, 0.3], [12e3, 14e3, 15e3])
+    with pytest.raises(InputError, match="confidence"):
+        calibrate_traction(module_case, rec, "uniform", "K", confidence=confidence)

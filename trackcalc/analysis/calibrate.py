@@ -53,7 +53,13 @@ from scipy import optimize
 
 from ..core.errors import InputError, SolverError
 from ..core.parameters import spec
-from ..fitting.statistics import FitResult, FitWarning, fit_statistics, warn_implausible
+from ..fitting.statistics import (
+    FitResult,
+    FitWarning,
+    check_confidence,
+    fit_statistics,
+    warn_implausible,
+)
 from ..models.case import Case
 from ..models.sweep import MODELS
 from .compare import Comparison, compare_traction, model_columns, traction_points
@@ -335,8 +341,8 @@ def calibrate_traction(case: Case, records, model: str, free, *, loss="linear",
     ------
     InputError
         for an unknown model or key, a key given twice, no free key, an
-        unknown loss, a bad ``f_scale`` or ``bins``, a starting case the
-        model cannot solve.
+        unknown loss, a bad ``f_scale``, ``bins`` or ``confidence`` (not in
+        (0, 1)), a starting case the model cannot solve.
     SolverError
         where the least-squares solve does not converge.
 
@@ -371,6 +377,7 @@ def calibrate_traction(case: Case, records, model: str, free, *, loss="linear",
         raise InputError(f"free parameter {twice} is given twice")
     if loss not in LOSSES:
         raise InputError(f"loss = {loss!r} is not one of {', '.join(LOSSES)}")
+    confidence = check_confidence(confidence)  # 1.5 or NaN gave intervals of NaN, exit 0
     if bins is not None and (isinstance(bins, bool) or not isinstance(bins, (int, np.integer))
                              or bins < 1):
         raise InputError(f"bins = {bins!r} must be a whole number >= 1")
