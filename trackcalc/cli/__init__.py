@@ -209,7 +209,8 @@ def _add_report_output(p):
 def _add_fit_output(p):
     p.add_argument("--toml", metavar="OUT.toml",
                    help="write the fitted values as { value, sd } (sd: the standard error), "
-                        "commented with their intervals, and their correlations, to OUT.toml")
+                        "commented with their intervals, and their correlations, to OUT.toml "
+                        "(not written when a value lies outside its key's valid range)")
     p.add_argument("--force", action="store_true", help="overwrite an existing OUT.toml")
     p.add_argument("--confidence", type=float, default=0.95,
                    help="level of the intervals (default 0.95)")
