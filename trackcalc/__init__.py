@@ -41,6 +41,9 @@ def _quiet_interrupts_while_the_command_starts():
     as_module = any(orig[i:i + 2] == ["-m", "trackcalc.cli"] for i in range(len(orig)))
     if name not in ("trackcalc", "trackcalc-script") and not as_module:
         return
+    mp = sys.modules.get("multiprocessing")  # a worker of a pool (spawn) copies sys.argv
+    if mp is not None and mp.parent_process() is not None:
+        return
 
     def stop(signum, frame):  # nothing is written yet: no file to clean up
         os.write(2, b"trackcalc: interrupted\n")

@@ -104,3 +104,27 @@ def test_a_program_that_imports_trackcalc_keeps_its_own_ctrl_c(tmp_path):
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           cwd=tmp_path, timeout=60)
     assert done.returncode == 0, done.stderr
+
+
+SPAWNED = """
+import multiprocessing, signal, sys
+
+def handler(_):
+    import trackcalc  # noqa: F401
+    return signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+if __name__ == "__main__":
+    sys.argv[0] = "/usr/local/bin/trackcalc"  # as in the command, whose workers copy it
+    with multiprocessing.get_context("spawn").Pool(1) as pool:
+        print(pool.map(handler, [0]))
+"""
+
+
+def test_a_spawned_worker_of_the_command_keeps_its_own_ctrl_c(tmp_path):
+    # a process pool's worker (spawn, forkserver) copies the command's sys.argv; it is not
+    # the command, and a Ctrl-C there is the pool's to handle
+    script = tmp_path / "spawned.py"
+    script.write_text(SPAWNED, encoding="utf-8")
+    done = subprocess.run([sys.executable, str(script)], capture_output=True, text=True,
+                          cwd=tmp_path, timeout=120)
+    assert (done.returncode, done.stdout) == (0, "[True]\n"), done.stderr
