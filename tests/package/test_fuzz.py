@@ -73,7 +73,6 @@ SEED = 20261216
 EXPECTED = [
     ("app", r"^\w+ /logout$", "the app helper: /logout answers 500 (or 403) with a traceback"),
     ("app", r"^GET /%00", "the app helper: /%00 answers 500 with a traceback"),
-    ("app", r"^GET /(\.\.|%2e%2e)", "the app helper: a path with .. answers 500"),
     ("app", r"^GET /%ff%fe$", "the app helper: a path that is not UTF-8 logs a traceback"),
     ("app", r"^GET /voila/templates/x$", "the app helper: /voila/templates/x answers 500"),
     ("app uploads", r"^upload \d+: 'nul\\x00\.toml'",
