@@ -55,7 +55,10 @@ __all__ = ["cmd_compare", "cmd_fit_traction"]
 
 def _read_records(args):
     """The traction records of ``args.records``, the runs of ``--test`` only, report printed."""
-    rec = read_traction_records(args.records, duplicates=args.duplicates)
+    with warnings.catch_warnings(record=True) as caught:  # slip fractions in slip_pct
+        warnings.simplefilter("always", PlausibilityWarning)
+        rec = read_traction_records(args.records, duplicates=args.duplicates)
+    print_warnings(caught, PlausibilityWarning)
     if args.test:
         rec = rec.select([t.strip() for t in args.test.split(",") if t.strip()])
     say(rec.report())
@@ -90,7 +93,7 @@ def cmd_compare(args, outputs: OutputTransaction) -> int:
         try:
             comparison = compare_traction(case, rec, models, exact=args.exact)
         except TrackcalcError as exc:
-            raise with_file(exc, args.case) from None
+            raise with_file(exc, args.case, args.records) from None
     _print_once(caught)
     say()
     say(comparison.summary())
@@ -145,7 +148,7 @@ def cmd_fit_traction(args, outputs: OutputTransaction) -> int:
                                      f_scale=f_scale, bins=args.bins,
                                      confidence=args.confidence, exact=args.exact)
         except TrackcalcError as exc:
-            raise with_file(exc, args.case) from None
+            raise with_file(exc, args.case, args.records) from None
     say()
     say(fit.summary())
     say()

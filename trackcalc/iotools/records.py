@@ -10,21 +10,34 @@ raises :class:`RecordFileError` naming the file, the line and the column.
 from __future__ import annotations
 
 import csv
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from ..core.errors import CaseFileError, InputError
+from ..core.parameters import parameter
 from ..core.units import parse_number
 from ..fitting import fit_shear, fit_sinkage
 
 __all__ = ["RecordFileError", "SinkageRecords", "ShearRecords", "read_sinkage_csv",
-           "read_shear_csv", "read_csv"]
+           "read_shear_csv", "read_csv", "unit_hint", "LARGEST_LENGTH", "LARGEST_PRESSURE"]
 
 _LENGTH = {"m": 1.0, "cm": 1e-2, "mm": 1e-3}
 _PRESSURE = {"Pa": 1.0, "kPa": 1e3, "MPa": 1e6}
 
+#: The largest length and pressure a bevameter record holds [m], [Pa]: beyond them a
+#: cell is no measurement (no plate is a kilometre wide or sinks or slides that far, a
+#: pressure above 1 GPa crushes rock), and the fits' sums of squares of such numbers
+#: would overflow; a cell beyond is refused, naming its line and column.
+LARGEST_LENGTH, LARGEST_PRESSURE = 1e3, 1e9
+
+#: The record column whose unit a fitted [soil] key is proportional to, and that
+#: column's units: pressures in kPa in a ``pressure_Pa`` column make k_c and k_phi
+#: a thousand times too small, displacements in mm in ``displacement_m`` a K of metres.
+_SCALES_WITH = {"k_c": ("pressure", _PRESSURE), "k_phi": ("pressure", _PRESSURE),
+                "c_a": ("shear_stress", _PRESSURE), "c": ("shear_stress", _PRESSURE),
+                "K": ("displacement", _LENGTH)}
 
 
 class RecordFileError(CaseFileError):
@@ -52,7 +65,9 @@ def read_csv(path, cut_rows: list | None = None):
     """Comments, header (line, names) and data rows (line, cells) of a CSV file.
 
     Lines starting with ``#`` are comments, blank lines are skipped; a field
-    may be quoted but not span lines, and a quote must be closed.  The
+    may be quoted but not span lines, and a quote must be closed.  A UTF-8
+    byte-order mark (Excel's "CSV UTF-8") is skipped, and lines may end in
+    LF, CRLF or a lone CR (an old Mac's files): only these end a line.  The
     separator is a comma, or a semicolon where the header has semicolons and
     no commas (the CSV of a European spreadsheet, whose numbers then carry
     decimal commas).
@@ -81,7 +96,10 @@ def read_csv(path, cut_rows: list | None = None):
         raise RecordFileError(p, None, None, "the file is not UTF-8 text") from None
     comments, header, rows = [], None, []
     delimiter = ","
-    for number, line in enumerate(text.splitlines(), start=1):
+    # CRLF (Windows), CR (old Mac) and LF end a line, nothing else: str.splitlines would
+    # also break at a form feed or U+2028 inside a cell
+    lines = text.replace("\r\n", "\n").replace("\r", "\n").split("\n")
+    for number, line in enumerate(lines, start=1):
         stripped = line.strip()
         if not stripped:
             continue
@@ -152,8 +170,12 @@ class RecordColumns:
     def index(self, name):
         return self.names.index(name) if name in self.names else None
 
-    def number(self, line, cells, column, what, lo=None, lo_open=False):
-        """The cell of ``column`` (index, name, factor) on a row, in SI, checked."""
+    def number(self, line, cells, column, what, lo=None, lo_open=False, largest=None):
+        """The cell of ``column`` (index, name, factor) on a row, in SI, checked.
+
+        ``lo`` (open with ``lo_open``) bounds the value as written; ``largest``, where
+        given, its magnitude in SI.
+        """
         i, name, factor = column
         text = cells[i]
         if text == "":
@@ -171,7 +193,52 @@ class RecordColumns:
         if lo is not None and (value <= lo if lo_open else value < lo):
             bound = f"> {lo:g}" if lo_open else f">= {lo:g}"
             raise RecordFileError(self.path, line, name, f"{what} must be {bound}, not {text}")
+        if largest is not None and not abs(value * factor) <= largest:
+            unit = "m" if largest == LARGEST_LENGTH else "Pa"
+            raise RecordFileError(self.path, line, name,
+                                  f"{what} {text} is beyond any bevameter record (more than "
+                                  f"{largest:g} {unit}): not a measurement")
         return value * factor
+
+
+def unit_hint(path, columns):
+    """The ``hint`` of a fit of records (:func:`trackcalc.fitting.fit_sinkage`, ``fit_shear``).
+
+    ``hint(key, value)`` names the unit of the record column that would put
+    an implausible fitted value among real soils: ``sample.csv: column
+    pressure_Pa in kPa? (pressure_kPa would give k_phi = 1515 kN/m^(n+2))``.
+
+    Parameters
+    ----------
+    path : str
+        the record file [-]
+    columns : dict
+        quantity -> the name of its column in the file, e.g.
+        ``{"pressure": "pressure_Pa"}`` [-]
+
+    Examples
+    --------
+    >>> hint = unit_hint("s.csv", {"displacement": "displacement_m"})
+    >>> hint("K", 25.0)
+    's.csv: column displacement_m in mm? (displacement_mm would give K = 25 mm)'
+    """
+
+    def hint(key, value):
+        if key not in _SCALES_WITH or _SCALES_WITH[key][0] not in columns:
+            return None
+        quantity, units = _SCALES_WITH[key]
+        column = columns[quantity]
+        unit = column[len(quantity) + 1:]
+        p = parameter("soil", key)
+        lo, hi = p.typical
+        for other, factor in units.items():
+            v = value * factor / units[unit]
+            if other != unit and lo <= v <= hi:
+                return (f"{path}: column {column} in {other}? ({quantity}_{other} would give "
+                        f"{key} = {p.to_display(v):.6g} {p.display_unit})")
+        return f"{path}: check the unit of column {column}"
+
+    return hint
 
 
 def _line_range(lines):
@@ -205,6 +272,9 @@ class SinkageRecords:
         the file's comment lines (source, units) [-]
     size_columns : tuple of str
         the columns that gave the plate sizes [-]
+    columns : dict
+        quantity -> its column in the file (``{"sinkage": "sinkage_mm",
+        "pressure": "pressure_kPa"}``), for the warnings of a fit [-]
     """
 
     path: str
@@ -216,6 +286,7 @@ class SinkageRecords:
     line: np.ndarray
     comments: tuple = ()
     size_columns: tuple = ()
+    columns: dict = field(default_factory=dict)
 
     @property
     def plates(self) -> list[str]:
@@ -232,10 +303,13 @@ class SinkageRecords:
         sel = np.isin(self.plate, plates)
         return SinkageRecords(self.path, self.plate[sel], self.shape[sel], self.width[sel],
                               self.sinkage[sel], self.pressure[sel], self.line[sel],
-                              self.comments, self.size_columns)
+                              self.comments, self.size_columns, dict(self.columns))
 
     def fit(self, joint=True, confidence=0.95):
         """Fit the records: :func:`trackcalc.fitting.fit_sinkage`.
+
+        A fitted value far outside real soils is warned of with the unit of
+        the column that would make it real (:func:`unit_hint`).
 
         Raises
         ------
@@ -245,7 +319,7 @@ class SinkageRecords:
         if joint:
             _require_plate_sizes(self, 2)
         return fit_sinkage(self.plate, self.sinkage, self.pressure, self.width, joint=joint,
-                           confidence=confidence)
+                           confidence=confidence, hint=unit_hint(self.path, self.columns))
 
     def to_frame(self):
         """The records as a pandas DataFrame (SI units)."""
@@ -286,8 +360,9 @@ def read_sinkage_csv(path, min_plate_sizes=1) -> SinkageRecords:
     RecordFileError
         naming the file, the line and the column: a missing column, an
         unknown unit, an empty or non-numeric cell, a sinkage, plate size or
-        pressure that is not positive, a plate label whose size changes,
-        fewer plate sizes than ``min_plate_sizes``.
+        pressure that is not positive, or beyond any record
+        (:data:`LARGEST_LENGTH`, :data:`LARGEST_PRESSURE`), a plate label
+        whose size changes, fewer plate sizes than ``min_plate_sizes``.
 
     Notes
     -----
@@ -337,25 +412,29 @@ def read_sinkage_csv(path, min_plate_sizes=1) -> SinkageRecords:
             if r_col is None:
                 raise RecordFileError(p, header[0], "radius_<m|cm|mm>",
                                       f"missing column: line {line} is a circular plate")
-            b = cols.number(line, cells, r_col, "the plate radius", 0, lo_open=True)
+            b = cols.number(line, cells, r_col, "the plate radius", 0, lo_open=True,
+                            largest=LARGEST_LENGTH)
             used.add(r_col[1])
             size_text = f"r = {1e3 * b:.6g} mm"
         else:
             if w_col is None:
                 raise RecordFileError(p, header[0], "width_<m|cm|mm>",
                                       f"missing column: line {line} is a rectangular plate")
-            b = cols.number(line, cells, w_col, "the plate width", 0, lo_open=True)
+            b = cols.number(line, cells, w_col, "the plate width", 0, lo_open=True,
+                            largest=LARGEST_LENGTH)
             used.add(w_col[1])
             size_text = f"{1e3 * b:.6g} mm"
             if l_col is not None and cells[l_col[0]] != "":
-                length = cols.number(line, cells, l_col, "the plate length", 0, lo_open=True)
+                length = cols.number(line, cells, l_col, "the plate length", 0, lo_open=True,
+                                     largest=LARGEST_LENGTH)
                 used.add(l_col[1])
                 size_text += f" x {1e3 * length:.6g} mm"
                 b = min(b, length)
         label = cells[plate_i] if plate_i is not None and cells[plate_i] else \
             f"{shape} {size_text}"
-        z = cols.number(line, cells, z_col, "the sinkage", 0, lo_open=True)
-        pr = cols.number(line, cells, p_col, "the pressure", 0, lo_open=True)
+        z = cols.number(line, cells, z_col, "the sinkage", 0, lo_open=True, largest=LARGEST_LENGTH)
+        pr = cols.number(line, cells, p_col, "the pressure", 0, lo_open=True,
+                         largest=LARGEST_PRESSURE)
         if label in sizes_by_plate and sizes_by_plate[label][0] != (shape, b):
             column = r_col[1] if shape == "circle" else w_col[1]
             raise RecordFileError(p, line, column, f"plate {label!r} changes size or shape "
@@ -371,7 +450,7 @@ def read_sinkage_csv(path, min_plate_sizes=1) -> SinkageRecords:
         np.array(out["width"]), np.array(out["sinkage"]), np.array(out["pressure"]),
         np.array(out["line"], dtype=int), comments,
         tuple(c for c in (w_col and w_col[1], l_col and l_col[1], r_col and r_col[1])
-              if c in used))
+              if c in used), {"sinkage": z_col[1], "pressure": p_col[1]})
     _require_plate_sizes(records, min_plate_sizes)
     return records
 
@@ -400,6 +479,9 @@ class ShearRecords:
         line of the file each point comes from [-]
     comments : tuple of str
         the file's comment lines (source, units) [-]
+    columns : dict
+        quantity -> its column in the file (``{"displacement":
+        "displacement_mm", ...}``), for the warnings of a fit [-]
     """
 
     path: str
@@ -409,6 +491,7 @@ class ShearRecords:
     shear_stress: np.ndarray
     line: np.ndarray
     comments: tuple = ()
+    columns: dict = field(default_factory=dict)
 
     @property
     def records(self) -> list[str]:
@@ -416,10 +499,14 @@ class ShearRecords:
         return list(dict.fromkeys(self.record.tolist()))
 
     def fit(self, surface="rubber", method="peaks", confidence=0.95):
-        """Fit the records: :func:`trackcalc.fitting.fit_shear`."""
+        """Fit the records: :func:`trackcalc.fitting.fit_shear`.
+
+        A fitted value far outside real soils is warned of with the unit of
+        the column that would make it real (:func:`unit_hint`).
+        """
         return fit_shear(self.record, self.normal_pressure, self.displacement,
                          self.shear_stress, surface=surface, method=method,
-                         confidence=confidence)
+                         confidence=confidence, hint=unit_hint(self.path, self.columns))
 
     def to_frame(self):
         """The records as a pandas DataFrame (SI units)."""
@@ -447,7 +534,9 @@ def read_shear_csv(path) -> ShearRecords:
     RecordFileError
         naming the file, the line and the column: a missing column, an
         unknown unit, an empty or non-numeric cell, a negative normal
-        pressure or displacement, a displacement that does not increase
+        pressure or displacement, a value beyond any record
+        (:data:`LARGEST_LENGTH`, :data:`LARGEST_PRESSURE`), a displacement
+        that does not increase
         within a record, a normal pressure that changes within a labelled
         record, a record whose rows are not together.
 
@@ -483,9 +572,10 @@ def read_shear_csv(path) -> ShearRecords:
     out = {k: [] for k in ("record", "p", "j", "tau", "line")}
     finished, current, last = set(), None, None  # last: (line, pressure, displacement)
     for line, cells in rows:
-        pressure = cols.number(line, cells, p_col, "the normal pressure", 0)
-        j = cols.number(line, cells, j_col, "the displacement", 0)
-        tau = cols.number(line, cells, t_col, "the shear stress")
+        pressure = cols.number(line, cells, p_col, "the normal pressure", 0,
+                               largest=LARGEST_PRESSURE)
+        j = cols.number(line, cells, j_col, "the displacement", 0, largest=LARGEST_LENGTH)
+        tau = cols.number(line, cells, t_col, "the shear stress", largest=LARGEST_PRESSURE)
         if test_i is not None:
             if cells[test_i] == "":
                 raise RecordFileError(p, line, "test", "empty cell: the record label is needed")
@@ -519,6 +609,8 @@ def read_shear_csv(path) -> ShearRecords:
             out[key].append(value)
     return ShearRecords(str(p), np.array(out["record"], dtype=str), np.array(out["p"]),
                         np.array(out["j"]), np.array(out["tau"]),
-                        np.array(out["line"], dtype=int), comments)
+                        np.array(out["line"], dtype=int), comments,
+                        {"normal_pressure": p_col[1], "displacement": j_col[1],
+                         "shear_stress": t_col[1]})
 
 
