@@ -79,8 +79,6 @@ EXPECTED = [
      "the app helper: an uploaded name with a NUL byte is a ValueError"),
     ("app uploads", r"^upload \d+: 'x{300}",
      "the app helper: an uploaded name too long for the file system is an OSError"),
-    ("workbooks", r"Uncertainty sd in mm",
-     "the workbook-inputs helper: the Uncertainty sheet's unit column is ignored"),
     ("options", r"^(run|compare) .*--model ( |$)",
      "the runs and models helpers: --model '' is taken as no --model (cli/run.py, "
      "cli/traction.py test `if args.model`)"),
@@ -751,7 +749,7 @@ def test_edited_workbook_inputs(tmp_path):
                     raise AssertionError(why) from None
                 raise
             if sd_k is not None:
-                got = dict(zip(read.uncertainty.names, read.uncertainty.sds, strict=True))
+                got = dict(zip(read.uncertainty.names, read.uncertainty.sd, strict=True))
                 if not np.isclose(got["soil.K"], sd_k, rtol=1e-12):
                     return f"sd of K read as {got['soil.K']} m, meant {sd_k} m"
             return _results_wrong(read, trackcalc.sweep(read, "uniform", [0.0, 0.3]))
