@@ -256,6 +256,8 @@ def warn_implausible(values, label="", hint=None, table="soil") -> list[str]:
     does not show it.  Each such value gets one
     :class:`~trackcalc.core.errors.PlausibilityWarning`, worded as the
     case-file reader words its own (:func:`~trackcalc.core.parameters.implausible`).
+    A value outside the key's valid range (a negative δ) is not judged here:
+    the fit warns of it itself, and no case file takes it.
 
     Parameters
     ----------
@@ -267,9 +269,6 @@ def warn_implausible(values, label="", hint=None, table="soil") -> list[str]:
     hint : callable, optional
         ``hint(key, value)``: a sentence added to the message, or None (the
         record readers name the column unit that would make the value real) [-]
-
-    A value outside the key's valid range (a negative δ) is not judged here:
-    the fit warns of it itself, and no case file takes it.
     table : str, optional
         the case table of the keys (``"soil"``; a calibration's keys name
         their own, ``"track.internal_loss"``) [-]
