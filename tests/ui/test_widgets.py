@@ -22,6 +22,7 @@ import trackcalc
 from trackcalc.core.errors import SolverError
 from trackcalc.ui import canvas as ui_canvas
 from trackcalc.ui import explorer as ui_explorer
+from trackcalc.ui import widgets as ui_widgets
 from trackcalc.ui.controls import _decimals
 from trackcalc.ui.explorer import STATIC_NOTE
 from trackcalc.ui.plotting import (
@@ -537,6 +538,106 @@ def test_export_to_a_missing_folder_is_shown_not_raised(explorer, tmp_path):
     explorer.export_button.click()
     assert "Export failed" not in explorer.export_status.value
     assert "Wrote" in explorer.export_status.value
+
+
+def test_export_says_writing_and_disables_the_button_until_done(explorer, tmp_path,
+                                                                monkeypatch):
+    real, seen = ui_widgets.write_workbook, {}
+
+    def spy(*args, **kwargs):  # what the browser has been sent when the writing starts
+        seen["status"] = explorer.export_status.value
+        seen["disabled"] = explorer.export_button.disabled
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(ui_widgets, "write_workbook", spy)
+    explorer.export_path.value = str(tmp_path / "book.xlsx")
+    explorer.export_button.click()
+    assert "Writing…" in seen["status"] and seen["disabled"] is True
+    assert not explorer.export_button.disabled
+    assert "Wrote the workbook" in explorer.export_status.value
+
+
+def test_export_is_refused_while_the_controls_give_a_case_the_plots_cannot_show(
+        explorer, tmp_path):
+    ex = explorer
+    ex.sliders["k_c"].value = 0.0
+    ex.sliders["k_phi"].value = 0.0  # no such soil: the plots keep the last valid case
+    assert "Not updated" in ex.status.value and "k_c/width + k_phi" in ex.error
+    target = tmp_path / "book.xlsx"
+    assert ex.export(target) is None and not target.exists()
+    assert "Not exported" in ex.export_status.value
+    assert "k_c/width + k_phi" in ex.export_status.value  # why
+    assert "Wrote" not in ex.export_status.value and not list(tmp_path.iterdir())
+    ex.sliders["k_phi"].value = 1000.0  # valid again: the export writes what is shown
+    assert ex.error == ""
+    out = ex.export(target)
+    assert out == target and trackcalc.load_case(out).soil.k_phi == pytest.approx(1.0e6)
+
+
+def test_a_panel_error_refuses_the_export_until_the_panels_work(flexible_explorer, tmp_path,
+                                                               monkeypatch):
+    ex = flexible_explorer
+
+    def failing(*args, **kwargs):
+        raise SolverError("flexible track: no equilibrium found at slip = 0.45")
+
+    monkeypatch.setattr(ui_widgets, "contact_solution", failing)
+    ex.slip_slider.value = 45.0
+    assert "slip = 0.45" in ex.error and ex.export(tmp_path / "b.xlsx") is None
+    monkeypatch.undo()
+    ex.slip_slider.value = 40.0
+    assert ex.error == "" and ex.export(tmp_path / "b.xlsx") == tmp_path / "b.xlsx"
+
+
+def test_export_runs_a_waiting_update_from_the_browser_first(tmp_path):
+    ex = ModelExplorer(trackcalc.default_case(), "uniform", slip=SLIPS)
+    try:
+        async def change_then_export():
+            ex.sliders["c_a"].set_state({"value": 3.1})  # a comm message: the update waits
+            assert ex.case is ex.base_case
+            return ex.export(tmp_path / "book.xlsx")
+
+        out = asyncio.run(change_then_export())
+        assert trackcalc.load_case(out).soil.c_a == 3100.0  # the value the controls show
+    finally:
+        ex.close()
+
+
+def test_soil_explorer_refuses_to_export_a_soil_it_cannot_draw(tmp_path):
+    ex = SoilCurveExplorer(SOIL)
+    try:
+        ex.sliders["k_c"].value = -20.0  # k_c/b + k_phi <= 0 for the 50 mm plate
+        ex.sliders["k_phi"].value = 0.0
+        assert "Not updated" in ex.status.value and ex.error
+        assert ex.export_toml(tmp_path / "s.toml") is None
+        assert ex.export(tmp_path / "s.xlsx") is None
+        assert "Not exported" in ex.export_status.value and not list(tmp_path.iterdir())
+        ex.reset()
+        assert ex.error == "" and ex.export_toml(tmp_path / "s.toml") == tmp_path / "s.toml"
+    finally:
+        ex.close()
+
+
+def test_soil_explorer_disables_both_export_buttons_while_it_writes(tmp_path, monkeypatch):
+    from trackcalc.ui import soil_widgets
+
+    ex = SoilCurveExplorer(SOIL)
+    real, seen = soil_widgets.write_workbook, {}
+
+    def spy(*args, **kwargs):
+        seen["buttons"] = (ex.export_button.disabled, ex.export_toml_button.disabled)
+        seen["status"] = ex.export_status.value
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(soil_widgets, "write_workbook", spy)
+    try:
+        ex.export_path.value = str(tmp_path / "soil")
+        ex.export_button.click()
+        assert seen["buttons"] == (True, True) and "Writing…" in seen["status"]
+        assert not ex.export_button.disabled and not ex.export_toml_button.disabled
+        assert (tmp_path / "soil.xlsx").exists()
+    finally:
+        ex.close()
 
 
 # ---------------------------------------------------------------------------

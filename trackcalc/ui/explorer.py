@@ -2,9 +2,11 @@
 
 :class:`Explorer` gathers a burst of changes from the browser into one update,
 guards the callbacks (an error is shown, not lost), writes the exports next to an
-existing file rather than over it, with a download link, shows a static picture
-where its widgets cannot be (:data:`STATIC_NOTE`), and closes the explorers a
-notebook cell made in an earlier run of that cell.
+existing file rather than over it, with a download link, after "Writing…" and with
+its buttons disabled (:mod:`trackcalc.ui.exports`), refuses to export while the
+controls describe a case the plots cannot show, shows a static picture where its
+widgets cannot be (:data:`STATIC_NOTE`), and closes the explorers a notebook cell
+made in an earlier run of that cell.
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ import ipywidgets as widgets
 
 from ..core.errors import TrackcalcError
 from .canvas import NO_IPYMPL_NOTE, in_kernel, live_canvas_available
+from .exports import Busy, download_link, free_path
 
 __all__ = ["Explorer", "COALESCE_S", "STATIC_NOTE"]
 
@@ -87,37 +90,26 @@ def _register(explorer) -> None:
     _LIVE[key] = [*kept, (weakref.ref(explorer), count)]
 
 
-def _free_path(path: Path) -> Path:
-    """``path``, or with ``_2``, ``_3``, ... before the suffix if it exists."""
-    if not path.exists():
-        return path
-    k = 2
-    while True:
-        candidate = path.with_name(f"{path.stem}_{k}{path.suffix}")
-        if not candidate.exists():
-            return candidate
-        k += 1
-
-
-def _download_link(path: Path, mime: str) -> str:
-    """An HTML link that downloads the file at ``path`` (its bytes inline)."""
-    data = base64.b64encode(path.read_bytes()).decode("ascii")
-    name = html.escape(path.name, quote=True)
-    return (f"<a download=\"{name}\" href=\"data:{mime};base64,{data}\" "
-            f"class=\"trackcalc-download\" style=\"text-decoration: underline\">"
-            f"download {html.escape(path.name)}</a>")
-
-
 class Explorer:
     """The machinery both explorers share: scheduling, export, registry, display.
 
     A subclass builds its controls and figures, then calls
     :meth:`_start_machinery`; it provides ``update()`` (recompute from the
     controls and move the artists), ``_set_error(exc, unexpected)``,
-    ``widget`` (its whole widget tree), ``export_path`` (the export box) and
-    either ``live_figures`` (``{name: LiveFigure}``) or its own
-    ``_figures()``.  Its class attribute ``_kind`` names it in the registry
-    that closes the explorers a cell made when the cell runs again.
+    ``widget`` (its whole widget tree), ``export_path`` (the export box),
+    ``export_buttons`` (disabled while an export writes) and either
+    ``live_figures`` (``{name: LiveFigure}``) or its own ``_figures()``.  It
+    calls :meth:`_show_error` where an update fails and :meth:`_clear_error`
+    where one succeeds, and writes its exports through :meth:`_exporting`.  Its
+    class attribute ``_kind`` names it in the registry that closes the explorers
+    a cell made when the cell runs again.
+
+    Attributes
+    ----------
+    error : str
+        why the plots do not show what the controls say (the last update's
+        error, which the status line shows); empty when they do.  An export
+        is refused while it is not empty [-]
     """
 
     _kind = "explorer"
@@ -135,8 +127,10 @@ class Explorer:
         self.progress = widgets.HTML(layout=widgets.Layout(display="none"))
         self.progress.add_class("trackcalc-progress")
         self._set_progress("done")
+        self.error = ""
         self.export_status = widgets.HTML()
         self.export_status.add_class("trackcalc-export-status")
+        self._busy = Busy(self.export_buttons, self._show_export_status)
         self.note = widgets.HTML(f"<i>{html.escape(NO_IPYMPL_NOTE)}</i>"
                                  if in_kernel() and not live_canvas_available() else "")
         _register(self)
@@ -179,12 +173,30 @@ class Explorer:
     def _update_panels_only(self):  # pragma: no cover - the soil explorer has no panels
         return self.update()
 
+    def apply_pending(self) -> None:
+        """Run now an update the browser asked for that is still waiting.
+
+        Changes from the browser are gathered for :data:`COALESCE_S`; an export
+        (or anything else that reads :attr:`case`) calls this first, so that it
+        sees the controls' last values.
+        """
+        if self._handle is not None:
+            self._handle.cancel()
+            self._flush()
+
     def _set_progress(self, state: str) -> None:
         ms = 1e3 * self.last_update_s if math.isfinite(self.last_update_s) else 0.0
         parts = "".join(f" data-{k}-ms=\"{1e3 * v:.1f}\"" for k, v in self.last_timings.items())
         parts += "".join(f" data-redraw-{k}=\"{v}\"" for k, v in self.last_redraw.items())
         self.progress.value = (f"<span data-state=\"{state}\" data-count=\"{self.update_count}\""
                                f" data-ms=\"{ms:.1f}\"{parts}>{state} {self.update_count}</span>")
+
+    def _show_error(self, text: str) -> None:
+        """Record an update's error (the status line says it): exports are refused."""
+        self.error = text
+
+    def _clear_error(self) -> None:
+        self.error = ""
 
     def _guarded(self, action) -> None:
         """Run a callback's action; no exception escapes into the widget machinery."""
@@ -195,6 +207,34 @@ class Explorer:
 
     # -- export ----------------------------------------------------------
 
+    def _exporting(self, write):
+        """Run ``write()`` (which writes one file and says so) as an export does.
+
+        A waiting update runs first (:meth:`apply_pending`).  While the plots
+        cannot show what the controls say (:attr:`error`), nothing is written:
+        the file would hold the last valid case under the controls' values.
+        Else :attr:`export_status` says "Writing…" at once and the export buttons
+        are disabled until ``write`` returns (:class:`~trackcalc.ui.exports.Busy`).
+
+        Returns
+        -------
+        what ``write`` returns, or None if the export was refused
+        """
+        if self._busy.running:
+            return None
+        self.apply_pending()
+        if self.error:
+            self.export_status.value = (
+                "<span style='color:#b00'><b>Not exported</b>: the controls describe a case "
+                f"that cannot be computed ({html.escape(self.error)}).</span><br>The plots "
+                "still show the last valid case; change the controls (or reset them) and "
+                "export again.")
+            return None
+        return self._busy.run(write)
+
+    def _show_export_status(self, text: str) -> None:
+        self.export_status.value = text
+
     def _export_target(self, path, suffix: str) -> Path:
         """The file to write: ``path`` or the export box's text, never an existing file."""
         text = self.export_path.value.strip() if path is None else str(path)
@@ -203,12 +243,12 @@ class Explorer:
             target = target.with_name(target.name + suffix)
         elif target.suffix.lower() != suffix:
             target = target.with_suffix(suffix)
-        return _free_path(target.absolute())
+        return free_path(target.absolute())
 
     def _exported(self, out: Path, mime: str, what: str) -> None:
         self.export_status.value = (
             f"<span style='color:#060'>✓ Wrote {what} <code>{html.escape(str(out))}</code></span>"
-            f" — {_download_link(out, mime)}")
+            f" — {download_link(out, mime)}")
 
     def _export_failed(self, exc) -> None:
         self.export_status.value = (

@@ -132,7 +132,12 @@ class SoilCurveExplorer(Explorer):
         the RMSE of the curves against the records and what was changed,
         or why an update failed
     export_status : ipywidgets.HTML
-        the last export: the file written and a download link, or why not
+        the last export: "Writing…" while it writes, then the file written and
+        a download link, or why not
+    error : str
+        why the plots do not show what the sliders say (the status line's
+        error); empty when they do.  The exports are refused while it is not
+        empty
     widget : ipywidgets.VBox
         sliders, status, buttons and figure, ready to ``display``
 
@@ -217,6 +222,7 @@ class SoilCurveExplorer(Explorer):
         self.export_button = button(
             "Export to Excel", "trackcalc-export",
             "Write the calculation workbook of the case with this soil", icon="file-excel-o")
+        self.export_buttons = [self.export_toml_button, self.export_button]
         self._start_machinery(export_name)
         self._build_figure()
         self.reset_button.on_click(lambda _button: self._guarded(self.reset))
@@ -364,8 +370,12 @@ class SoilCurveExplorer(Explorer):
         Returns
         -------
         pathlib.Path or None
-            the file written, or None (:attr:`export_status` says why)
+            the file written, or None (:attr:`export_status` says why): also
+            while the sliders give a soil the plots cannot show (:attr:`error`)
         """
+        return self._exporting(lambda: self._write_toml(path))
+
+    def _write_toml(self, path):
         try:
             target = self._export_target(path, ".toml")
             text = self._toml_text()
@@ -382,8 +392,12 @@ class SoilCurveExplorer(Explorer):
         Returns
         -------
         pathlib.Path or None
-            the workbook written, or None (:attr:`export_status` says why)
+            the workbook written, or None (:attr:`export_status` says why): also
+            while the sliders give a soil the plots cannot show (:attr:`error`)
         """
+        return self._exporting(lambda: self._write_workbook(path))
+
+    def _write_workbook(self, path):
         try:
             target = self._export_target(path, ".xlsx")
             case = self.soil_case()
@@ -467,6 +481,7 @@ class SoilCurveExplorer(Explorer):
 
     def _set_error(self, exc, unexpected=False) -> None:
         what = f"unexpected {type(exc).__name__}: {exc}" if unexpected else str(exc)
+        self._show_error(what)
         self.status.value = (f"<span style='color:#b00'><b>Not updated</b>: "
                              f"{html.escape(what)}</span><br>The plots still show the "
                              "last valid setting.")
@@ -487,3 +502,4 @@ class SoilCurveExplorer(Explorer):
             if c.note:
                 text += f"<br><span style='color:#a60'>⚠ {html.escape(c.note)}</span>"
         self.status.value = text
+        self._clear_error()

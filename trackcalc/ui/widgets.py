@@ -194,7 +194,11 @@ class ModelExplorer(Explorer):
     status : ipywidgets.HTML
         the outcome of the last update, or the error that prevented it
     export_status : ipywidgets.HTML
-        the last export: the file written and a download link, or why not
+        the last export: "Writing…" while it writes, then the file written and
+        a download link, or why not
+    error : str
+        why the plots do not show what the controls say (the status line's
+        error); empty when they do.  Export is refused while it is not empty
     progress : ipywidgets.HTML
         hidden; ``<span data-state="busy|done" data-count=N data-ms=T>``,
         for a browser test to wait on (CSS class ``trackcalc-progress``)
@@ -315,6 +319,7 @@ class ModelExplorer(Explorer):
         self.export_button = button(
             "Export to Excel", "trackcalc-export",
             "Write the case and results shown as a calculation workbook", icon="file-excel-o")
+        self.export_buttons = [self.export_button]
         self._start_machinery(export_name)
 
         self._build_figures()
@@ -331,7 +336,7 @@ class ModelExplorer(Explorer):
             self.tilt_auto.observe(self._on_tilt_auto, names="value")
         self.reset_button.on_click(lambda _button: self._guarded(self.reset))
         self.export_button.on_click(lambda _button: self._guarded(self.export))
-        self._panels_failed = False
+        self._panels_failed = self._update_failed = False
         self._set_ok()
         self.widget = self._layout()
 
@@ -437,6 +442,7 @@ class ModelExplorer(Explorer):
             :attr:`status` then says why and nothing else changed [-]
         """
         t0 = time.perf_counter()
+        self._update_failed = True  # until it has finished, whatever stops it
         try:
             with warnings.catch_warnings(record=True) as caught:
                 warnings.simplefilter("always")
@@ -448,7 +454,7 @@ class ModelExplorer(Explorer):
             return False
         t1 = time.perf_counter()
         self.case, self.results = case, results
-        self._panels_failed = False
+        self._panels_failed = self._update_failed = False
         for (model, quantity), line in self.lines.items():
             line.set_ydata(performance_data(results, model, quantity)[1])
         for ax in self.axes.flat:
@@ -464,11 +470,18 @@ class ModelExplorer(Explorer):
     def update_panels(self) -> bool:
         """Redraw the panels below the curves for :attr:`case` at :attr:`pressure_slip`.
 
+        If the last update failed (the controls' case was not applied), the whole
+        update is tried again first, at the new slip: the panels may have been
+        what failed.  If it fails again, the panels of :attr:`case` (the last
+        valid case) are drawn and the status keeps the update's error.
+
         Returns
         -------
         bool
             False if the solve fails; :attr:`status` then says why [-]
         """
+        if self._update_failed and self.update():
+            return True
         t0 = time.perf_counter()
         try:
             with warnings.catch_warnings(record=True) as caught:
@@ -481,7 +494,8 @@ class ModelExplorer(Explorer):
         self._set_panels(panels)
         self._redraw(("panels",))
         self.last_update_s = time.perf_counter() - t0
-        if caught or self._panels_failed:  # else the status still tells the last update
+        # else the status still tells the last update (an error of it included)
+        if (caught or self._panels_failed) and not self._update_failed:
             self._set_ok(caught)
         self._panels_failed = False
         return True
@@ -519,10 +533,16 @@ class ModelExplorer(Explorer):
         Returns
         -------
         pathlib.Path or None
-            the workbook written (:func:`trackcalc.iotools.workbook.write_workbook`,
+            the workbook written (:func:`trackcalc.reports.workbook.write_workbook`,
             the node-by-node sheets at the panels' slip), or None if it
-            could not be: :attr:`export_status` says why
+            could not be, or was refused because the controls give a case
+            the plots cannot show (:attr:`error`): :attr:`export_status` says
+            why.  While it writes, :attr:`export_status` says "Writing…" and
+            the button is disabled
         """
+        return self._exporting(lambda: self._write_workbook(path))
+
+    def _write_workbook(self, path):
         try:
             target = self._export_target(path, ".xlsx")
             out = write_workbook(self.case, target, models=self.models, slip=self.slip,
@@ -749,9 +769,11 @@ class ModelExplorer(Explorer):
         for w in [*notes, *dict.fromkeys(str(w.message) for w in caught)]:
             text += f"<br><span style='color:#a60'>⚠ {html.escape(w)}</span>"
         self.status.value = text
+        self._clear_error()
 
     def _set_error(self, exc, unexpected=False) -> None:
         what = f"unexpected {type(exc).__name__}: {exc}" if unexpected else str(exc)
+        self._show_error(what)
         self.status.value = (
             f"<span style='color:#b00'><b>Not updated</b>: {html.escape(what)}</span>"
             "<br>The plots still show the last valid case.")
