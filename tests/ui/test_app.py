@@ -1,4 +1,4 @@
-"""Tests of trackcalc.ui.app without a browser: the widget tree, uploads, the download, the server.
+"""Tests of trackcalc.ui.app without a browser: the widget tree, uploads, models, the download.
 
 Setting a widget's value in plain Python runs the same handlers a browser
 would (TOOLING-NOTES), so the dashboard's logic is tested here;
@@ -14,7 +14,6 @@ import json
 import re
 import subprocess
 import sys
-import textwrap
 from pathlib import Path
 
 import ipywidgets as widgets
@@ -22,20 +21,10 @@ import openpyxl
 import pytest
 
 import trackcalc
-from trackcalc import cli
 from trackcalc.iotools.workbook_reader import read_workbook
 from trackcalc.ui import app as appmod
-from trackcalc.ui.app import (
-    ENV_CASE,
-    INSTALL_HINT,
-    NOTEBOOK,
-    app_environment,
-    build_app,
-    download_link_html,
-    read_case_upload,
-    voila_command,
-    workbook_bytes,
-)
+from trackcalc.ui.app import build_app, download_link_html, read_case_upload, workbook_bytes
+from trackcalc.ui.appserver import NOTEBOOK
 
 FLAT = ("uniform", "trapezoidal")
 
@@ -285,6 +274,63 @@ def test_the_workbook_is_named_after_the_opened_file(app):
     assert 'download="field_7.xlsx"' in app.download.value
 
 
+def test_export_says_writing_and_disables_the_button_until_done(app, monkeypatch):
+    real, seen = appmod.workbook_bytes, {}
+
+    def spy(*args, **kwargs):  # what the browser has been sent when the work starts
+        seen.update(message=app.message.value, disabled=app.export_button.disabled,
+                    link=app.download.value)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(appmod, "workbook_bytes", spy)
+    app.export()
+    app.export_button.click()
+    assert "Writing…" in seen["message"] and seen["disabled"] is True and seen["link"] == ""
+    assert not app.export_button.disabled and "Workbook ready" in app.message.value
+    assert "base64" in app.download.value
+
+
+def test_export_is_refused_while_the_controls_give_a_case_the_plots_cannot_show(app):
+    first = app.export()
+    app.explorer.sliders["k_c"].value = 0.0
+    app.explorer.sliders["k_phi"].value = 0.0  # no such soil: the plots keep the last case
+    assert app.export() is None and app.workbook is first
+    assert "Not exported" in app.message.value and "k_c/width + k_phi" in app.message.value
+    assert "Workbook ready" not in app.message.value
+    app.explorer.sliders["k_phi"].value = 1000.0
+    data = app.export()
+    assert data is not None and data is app.workbook
+    path_case = read_workbook_bytes(data)
+    assert path_case.soil.k_phi == pytest.approx(1.0e6) and path_case.soil.k_c == 0.0
+
+
+def read_workbook_bytes(data, tmp=None):
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "book.xlsx"
+        path.write_bytes(data)
+        return read_workbook(path).case
+
+
+def test_models_to_run_is_the_one_place_that_decides(app, monkeypatch):
+    # the hook of issue 17's failing models: what it leaves out is neither computed nor ticked
+    monkeypatch.setattr(app, "models_to_run",
+                        lambda case, wanted: [m for m in wanted if m != "trapezoidal"])
+    assert app.open_case(trackcalc.default_case())
+    assert app.explorer.models == ["uniform", "rigid", "flexible"]
+    assert not app.model_boxes["trapezoidal"].value and app.model_boxes["rigid"].value
+    app.model_boxes["trapezoidal"].value = True  # ticked: still left out
+    assert "trapezoidal" not in app.explorer.models and not app.model_boxes["trapezoidal"].value
+
+
+def test_the_upload_button_shows_no_count():
+    # ipywidgets writes "DESCRIPTION (N)"; the app's style shows the description alone
+    # (tests/ui/test_app_browser.py reads the label the browser draws)
+    assert "content: 'Open case file'" in appmod._UPLOAD_STYLE
+    assert ".trackcalc-upload {font-size: 0" in appmod._UPLOAD_STYLE
+
+
 # --------------------------------------------------------------------------- the server
 
 
@@ -294,73 +340,8 @@ def test_the_notebook_only_calls_build_app():
     assert len(code) == 1 and not code[0]["outputs"]
     source = "".join(code[0]["source"])
     assert "%matplotlib widget" in source and "build_app(os.environ.get(ENV_CASE))" in source
+    assert "from trackcalc.ui.appserver import ENV_CASE" in source
     assert nb["metadata"]["kernelspec"]["name"] == "python3"
-
-
-def test_voila_command_and_environment(tmp_path, monkeypatch):
-    cmd = voila_command(12345)
-    assert cmd[:4] == [sys.executable, "-m", "voila", str(NOTEBOOK)]
-    assert {"--no-browser", "--port=12345", "--Voila.ip=127.0.0.1",
-            "--Voila.port_retries=0"} <= set(cmd)
-    monkeypatch.chdir(tmp_path)
-    env = app_environment("case.toml", base={"PATH": "/bin", ENV_CASE: "old"})
-    assert env == {"PATH": "/bin", ENV_CASE: str(tmp_path / "case.toml")}
-    assert ENV_CASE not in app_environment(None, base={ENV_CASE: "old"})
-
-
-def test_cli_app_without_voila_says_what_to_install(monkeypatch, capsys):
-    monkeypatch.setattr(appmod.importlib.util, "find_spec", lambda name: None)
-    assert cli.main(["app", "--no-browser"]) == 2
-    assert capsys.readouterr().err == f"trackcalc: error: {INSTALL_HINT}\n"
-
-
-def test_cli_app_refuses_an_unreadable_case_before_starting(tmp_path, capsys, monkeypatch):
-    monkeypatch.setattr(appmod.subprocess, "Popen", _no_popen)
-    assert cli.main(["app", str(tmp_path / "nope.toml"), "--no-browser"]) == 2
-    err = capsys.readouterr().err
-    assert err.startswith("trackcalc: error: ") and "nope.toml" in err and err.count("\n") == 1
-
-
-def test_cli_app_refuses_a_port_in_use(capsys, monkeypatch):
-    import socket
-
-    monkeypatch.setattr(appmod.subprocess, "Popen", _no_popen)
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        s.listen()
-        port = s.getsockname()[1]
-        assert cli.main(["app", "--no-browser", "--port", str(port)]) == 2
-    assert f"--port {port}" in capsys.readouterr().err
-
-
-def _no_popen(*args, **kwargs):  # pragma: no cover - must not be reached
-    raise AssertionError("the server must not start")
-
-
-def test_main_prints_the_address_opens_the_browser_and_returns_the_servers_status(
-        monkeypatch, capsys):
-    # a stand-in for Voilà: listens on the port for a moment, then exits 3
-    fake = textwrap.dedent("""
-        import socket, sys, time
-        s = socket.socket(); s.bind(("127.0.0.1", int(sys.argv[1]))); s.listen()
-        time.sleep(1.0); sys.exit(3)
-    """)
-    monkeypatch.setattr(appmod, "voila_command",
-                        lambda port: [sys.executable, "-c", fake, str(port)])
-    opened = []
-    monkeypatch.setattr(appmod.webbrowser, "open", opened.append)
-    port = appmod.free_port()
-    assert appmod.main(None, port=port, open_browser=True) == 3
-    url = f"http://127.0.0.1:{port}/"
-    assert capsys.readouterr().out == f"trackcalc app: {url}  (Ctrl-C to stop)\n"
-    assert opened == [url]
-
-
-def test_main_reports_a_server_that_dies_at_start(monkeypatch, capsys):
-    monkeypatch.setattr(appmod, "voila_command",
-                        lambda port: [sys.executable, "-c", "raise SystemExit(1)"])
-    assert appmod.main(None, port=appmod.free_port(), open_browser=False) == 2
-    assert "stopped at start (exit status 1)" in capsys.readouterr().err
 
 
 def test_the_app_extra_and_the_packaged_notebook():

@@ -3,10 +3,13 @@
 One server (the real ``trackcalc app --no-browser --port P`` subprocess, on
 127.0.0.1 and a free port, opened with a case file) and one headless
 Chromium page serve the tests of this module, in order: the page shows the
-case named on the command line and no code; a slider moved with the
-keyboard changes the plot image itself; Export to Excel is a browser
+case named on the command line and no code, and the upload button reads "Open
+case file"; a slider moved with the keyboard changes the plot image itself;
+Export to Excel says "Writing…" with the button disabled, then is a browser
 download that openpyxl opens and that holds the slider's value; a TOML case
-file and that workbook open through the upload button.
+file and that workbook open through the upload button; a second page, closed,
+gives its kernel back at once; and the server's log holds none of the warnings
+that do not concern a local server.
 
 Needs Chromium (Debian's ``chromium`` at /usr/bin/chromium: Playwright's own
 browser download does not work here), Playwright and Voilà (the ``test``
@@ -28,7 +31,7 @@ import time
 from pathlib import Path
 
 import pytest
-from app_process import stop_server  # the tests folder is on sys.path
+from app_process import server_kernels, stop_server  # the tests folder is on sys.path
 
 import trackcalc
 
@@ -103,7 +106,7 @@ def files(tmp_path_factory):
 @pytest.fixture(scope="module")
 def server(requirements, files):
     """``trackcalc app CASE --no-browser --port P``: its address, stopped at the end."""
-    from trackcalc.ui.app import free_port
+    from trackcalc.ui.appserver import free_port
 
     port = free_port()
     cmd = [sys.executable, "-m", "trackcalc.cli", "app", str(files["start"]), "--no-browser",
@@ -132,7 +135,7 @@ def server(requirements, files):
             if line.startswith("trackcalc app: http://127.0.0.1:"):
                 url = line.split()[2]
         assert url == f"http://127.0.0.1:{port}/", "".join(log)
-        yield {"url": url, "log": log}
+        yield {"url": url, "log": log, "proc": proc}
     finally:
         stop_server(proc)  # Voilà and its kernel, and nothing of the process group left
         proc.stdout.close()
@@ -191,6 +194,25 @@ def test_the_page_shows_the_case_from_the_command_line_and_no_code(page, files):
     assert not page.locator(".trackcalc-model-rigid input").is_checked()
 
 
+#: The upload button's label as the page shows it: its text where it is drawn (a font size
+#: above 0) and the text its style puts after it.
+UPLOAD_LABEL = """() => {
+    const b = document.querySelector('.trackcalc-upload');
+    const style = getComputedStyle(b);
+    const text = parseFloat(style.fontSize) > 0 ? b.textContent : '';
+    const after = getComputedStyle(b, '::after').content;
+    const added = after && after !== 'none' && after !== 'normal' ? after.slice(1, -1) : '';
+    return (text + added).trim();
+}"""
+
+
+def test_the_upload_button_reads_open_case_file_without_a_count(page):
+    # ipywidgets writes "Open case file (0)", the number of files it holds (always 0 here)
+    assert page.evaluate(UPLOAD_LABEL) == "Open case file"
+    box = page.locator(".trackcalc-upload").bounding_box()
+    assert box["width"] > 0 and box["height"] > 0
+
+
 def test_untouched_the_page_shows_the_starting_case_and_exports_it_exactly(page, files):
     # the browser rounds every slider to its step and sends the value back on first
     # display (k_c 5.27 -> 5.3 with a 0.1 step): that must change nothing (issue 9)
@@ -227,17 +249,41 @@ _LINK_HREF = ("() => { const a = document.querySelector('a.trackcalc-download');
               "return a ? a.getAttribute('href') : null; }")
 
 
+#: Records, from now on, each change of the export button's disabled state and of the
+#: message line: ``window.trackcalcSeen``, a list of ``[disabled, message]``.
+_WATCH_EXPORT = """() => {
+    const button = document.querySelector('.trackcalc-app-export');
+    const message = document.querySelector('.trackcalc-message');
+    window.trackcalcSeen = [];
+    const note = () => window.trackcalcSeen.push([button.disabled, message.innerText]);
+    const watch = new MutationObserver(note);
+    watch.observe(button, {attributes: true});
+    watch.observe(message, {childList: true, subtree: true, characterData: true});
+}"""
+
+
 def test_export_is_a_download_that_openpyxl_opens(page, files):
     import openpyxl
 
     # an earlier test's export may still show its link until the page marks it stale: wait
     # for the link of this export (a data: URL of other bytes), not any visible link
     before = page.evaluate(_LINK_HREF)
+    page.evaluate(_WATCH_EXPORT)
     page.locator(".trackcalc-app-export").click()
     page.wait_for_function(f"(before) => {{ const h = ({_LINK_HREF})(); "
                            "return h !== null && h !== before; }", arg=before, timeout=WAIT_MS)
     link = page.locator("a.trackcalc-download")
     link.wait_for(state="visible")
+    # "Writing…" at once, with the button disabled, before the workbook was there
+    page.wait_for_function("() => !document.querySelector('.trackcalc-app-export').disabled"
+                           " && document.querySelector('.trackcalc-message').innerText"
+                           ".includes('Workbook ready')")
+    seen = page.evaluate("() => window.trackcalcSeen")
+    writing = [k for k, (disabled, text) in enumerate(seen) if disabled and "Writing" in text]
+    ready = [k for k, (disabled, text) in enumerate(seen)
+             if not disabled and "Workbook ready" in text]
+    assert writing and ready and writing[0] < ready[-1], seen
+    assert not page.locator(".trackcalc-app-export").is_disabled()
     assert link.get_attribute("download") == "start_case.xlsx"
     with page.expect_download(timeout=WAIT_MS) as info:
         link.click()
@@ -274,3 +320,34 @@ def test_a_toml_case_and_a_workbook_open_through_the_upload_button(page, files):
                            ".widget-readout').innerText.trim() === '10.00'")
     assert page.locator(".trackcalc-model-trapezoidal input").is_checked()
     assert "Not opened" not in page.locator(".trackcalc-message").inner_text()
+
+
+def test_a_page_that_is_closed_gives_its_kernel_back(page, server):
+    # Voilà's page asks the server to stop its kernel when it unloads; the server must give
+    # the page the _xsrf cookie that request carries (else 403, and the kernel stayed).
+    # The idle timeout (30 s) is not reached in this wait: the page's own request did it.
+    proc = server["proc"]
+    before = set(server_kernels(proc))
+    second = page.context.new_page()
+    second.goto(server["url"], timeout=START_S * 1000)
+    second.wait_for_selector(".trackcalc-app", timeout=START_S * 1000)
+    opened = set(server_kernels(proc)) - before
+    assert len(opened) == 1, (before, opened)
+    second.close(run_before_unload=True)
+    deadline = time.monotonic() + 15.0
+    while opened & set(server_kernels(proc)) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert not opened & set(server_kernels(proc)), "".join(server["log"][-10:])
+    assert set(server_kernels(proc)) == before  # the first page keeps its own
+
+
+#: Warnings that do not concern a local single-user server (issue 17), and tracebacks.
+NOISE = ("not trusted", "without encryption", "websocket_ping_timeout", "_xsrf",
+         "Traceback", "Uncaught exception")
+
+
+def test_the_servers_log_holds_no_noise(page, server):
+    time.sleep(1.0)  # the lines of the last requests
+    log = "".join(server["log"])
+    for noise in NOISE:
+        assert noise not in log, (noise, log)

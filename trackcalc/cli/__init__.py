@@ -182,6 +182,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--port", type=int, help="port on 127.0.0.1 (default 8866, or a free one)")
     p.add_argument("--no-browser", action="store_true",
                    help="only print the address; do not open a browser")
+    p.add_argument("--max-pages", type=int, default=8, metavar="N",
+                   help="pages open at once (default 8): each holds a Python kernel of about "
+                        "220 MB; a closed page gives its kernel back at once, and a page "
+                        "beyond N is refused until one is closed")
+    p.add_argument("--idle-timeout", type=float, default=30.0, metavar="S",
+                   help="a kernel that no page is connected to (a page that was never "
+                        "opened in a browser, a lost connection) is stopped after S idle "
+                        "seconds (default 30); an open page keeps its kernel")
     return parser
 
 

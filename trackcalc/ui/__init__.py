@@ -7,8 +7,10 @@ and their fast redraw: blitting, held axis limits, the backend choice),
 :mod:`.controls` (sliders, slider tables, buttons, labels), :mod:`.explorer`
 (the explorer base: scheduling, export, static display, the registry of live
 explorers), :mod:`.widgets` (the track-model explorer), :mod:`.soil_widgets`
-(the soil-curve explorer), :mod:`.app` (the code-free dashboard that
-``trackcalc app`` serves with Voilà).  The plots draw what the models hand
+(the soil-curve explorer), :mod:`.exports` (files written beside a notebook:
+free names, download links, "Writing…", the notebooks' Export button),
+:mod:`.app` (the code-free dashboard that ``trackcalc app`` serves with Voilà)
+and :mod:`.appserver` (that server: its kernels, its guards, its log).  The plots draw what the models hand
 over; nothing here imports the geometry, profile, contact or pressure
 equations.  They import matplotlib and ipywidgets, which ``import trackcalc``
 never loads.

@@ -8,7 +8,8 @@ does is here, and works without a browser (unit-tested with pytest):
 * **Case**: open a case file (``.toml``) or a calculation workbook
   trackcalc wrote (``.xlsx``, perhaps edited in Excel) from the browser, or
   go back to the built-in default case;
-* **Models**: tick the track models to compute;
+* **Models**: tick the track models to compute
+  (:meth:`TrackcalcApp.models_to_run` decides which run);
 * **Plots**: the sliders and plots of :class:`~trackcalc.ui.widgets.ModelExplorer`;
 * **Node table**: the stresses node by node along one track at a chosen
   slip (:func:`trackcalc.contact_profile`), for one model;
@@ -16,11 +17,8 @@ does is here, and works without a browser (unit-tested with pytest):
 * **Export to Excel**: the calculation workbook of what is on screen,
   offered as a browser download.
 
-The other half of the module starts the server: :func:`voila_command`
-builds Voilà's command line, :func:`app_environment` the environment that
-carries the case path to the notebook (:data:`ENV_CASE`), and :func:`main`
-(``trackcalc app``) runs it on 127.0.0.1, prints the address, opens a
-browser and stops everything on Ctrl-C.
+The server that serves it (Voilà on 127.0.0.1, its kernels, its log) is
+:mod:`trackcalc.ui.appserver`.
 
 Not imported by ``import trackcalc``.  Needs the ``app`` extra
 (``pip install 'trackcalc[app]'``: Voilà, ipywidgets, matplotlib, ipympl).
@@ -31,16 +29,8 @@ from __future__ import annotations
 import base64
 import dataclasses
 import html
-import importlib.util
 import io
-import os
-import signal
-import socket
-import subprocess
-import sys
 import tempfile
-import time
-import webbrowser
 from pathlib import Path
 
 import ipywidgets as widgets
@@ -53,27 +43,11 @@ from ..iotools.workbook_reader import read_workbook
 from ..models import Case, contact_profile
 from ..reports.workbook import build_workbook
 from .controls import MIME_XLSX, button
+from .exports import Busy
 from .widgets import ModelExplorer
 
-__all__ = ["ENV_CASE", "NOTEBOOK", "INSTALL_HINT", "DEFAULT_PORT", "MODEL_LABELS",
-           "TrackcalcApp", "build_app", "read_case_upload", "node_table_html",
-           "workbook_bytes", "download_link_html", "voila_command", "app_environment",
-           "main"]
-
-#: The environment variable that names the case file the app opens with.
-ENV_CASE = "TRACKCALC_APP_CASE"
-
-#: The notebook Voilà serves; it only calls :func:`build_app`.
-NOTEBOOK = Path(__file__).with_name("app.ipynb")
-
-#: What ``trackcalc app`` says when Voilà (or the widget libraries) is missing.
-INSTALL_HINT = "install the app extra: pip install 'trackcalc[app]'"
-
-#: The port ``trackcalc app`` tries first (Voilà's own default).
-DEFAULT_PORT = 8866
-
-#: How long ``trackcalc app`` waits for the server to listen [s].
-START_TIMEOUT_S = 60.0
+__all__ = ["MODEL_LABELS", "TrackcalcApp", "build_app", "read_case_upload", "node_table_html",
+           "workbook_bytes", "download_link_html"]
 
 #: The models' names on the page.
 MODEL_LABELS = {
@@ -97,6 +71,15 @@ NODE_COLUMNS = (
     ("shear_stress_Pa", "shear stress τ [kPa]", 1e3, ".3f"),
 )
 
+
+#: The upload button's label: ipywidgets' FileUpload writes "DESCRIPTION (N)", N the files
+#: it holds, which is 0 here always (the app empties it to open the same file again); this
+#: style shows the description alone (the text is still there for a screen reader).
+_UPLOAD_STYLE = (
+    "<style>.trackcalc-upload {font-size: 0 !important}"
+    " .trackcalc-upload > i {font-size: var(--jp-widgets-font-size, 13px); margin-right: 0.4em}"
+    " .trackcalc-upload::after {content: 'Open case file';"
+    " font-size: var(--jp-widgets-font-size, 13px)}</style>")
 
 _NODE_STYLE = (
     "<style>.trackcalc-nodes {border-collapse:collapse; font-variant-numeric:tabular-nums}"
@@ -311,7 +294,8 @@ class TrackcalcApp(widgets.VBox):
     model_boxes : dict of str to ipywidgets.Checkbox
         one per model, ticked for the models computed
     export_button : ipywidgets.Button
-        builds the workbook of what is on screen and offers it for download
+        builds the workbook of what is on screen and offers it for download;
+        disabled, with "Writing…" in :attr:`message`, while it does
     download : ipywidgets.HTML
         the download link (empty until the first export)
     message : ipywidgets.HTML
@@ -366,6 +350,7 @@ class TrackcalcApp(widgets.VBox):
             "The calculation workbook of the case and models on screen", icon="file-excel-o",
             width="14em", button_style="success")
         self.download = widgets.HTML()
+        self._busy = Busy([self.export_button], self._show_writing)
 
         self.node_model = widgets.Dropdown(description="model", layout=widgets.Layout(
             width="22em"))
@@ -388,14 +373,11 @@ class TrackcalcApp(widgets.VBox):
 
         case, node_slip, problem = self._starting_case(case)
         self.case = case
-        self._set_model_boxes(case.run.models)
         self.explorer = None
-        if not self._show(case, list(case.run.models), node_slip):  # a case it cannot sweep
+        if not self.open_case(case, node_slip):  # a case it cannot sweep
             problem = (f"Could not show {case.origin}: {self._last_error}. Showing the "
                        "built-in default case.")
-            case = default_case()
-            self._set_model_boxes(case.run.models)
-            self._show(case, list(case.run.models))
+            self.open_case(default_case())
         if problem:
             self._say(problem, error=True)
 
@@ -409,7 +391,7 @@ class TrackcalcApp(widgets.VBox):
         self.tabs.observe(self._on_node_change, names="selected_index")
 
         title = widgets.HTML(
-            "<h2 style='margin:0.2em 0'>trackcalc: a rubber track on soft soil</h2>"
+            _UPLOAD_STYLE + "<h2 style='margin:0.2em 0'>trackcalc: a rubber track on soft soil</h2>"
             "<div>Open a case, tick the models, move the sliders; the plots follow. "
             "<b>Export to Excel</b> gives the calculation workbook of what is on screen.</div>")
         self.children = [
@@ -424,11 +406,38 @@ class TrackcalcApp(widgets.VBox):
 
     # -- actions -------------------------------------------------------
 
+    def models_to_run(self, case: Case, wanted) -> list[str]:
+        """The models to compute and show for ``case``: the one place that decides.
+
+        Parameters
+        ----------
+        case : Case
+            the case on screen, or about to be [-]
+        wanted : sequence of str
+            the models asked for: the case's ``[run] models`` when it opens,
+            the ticked boxes after that [-]
+
+        Returns
+        -------
+        list of str
+            ``wanted`` in the registry's order (:data:`MODEL_NAMES`); every
+            caller sets the boxes and the explorer from it
+
+        Notes
+        -----
+        This is where the models that cannot solve ``case`` are to be left out
+        (and their boxes marked and unticked, with the reason) once the models
+        report which fail (issue 17, "one failing model stops everything").
+        """
+        return [m for m in MODEL_NAMES if m in wanted]
+
     def open_case(self, case: Case, node_slip=None) -> bool:
         """Show a new case with its own ``[run] models``; return whether it worked."""
-        self._set_model_boxes(case.run.models)
-        if not self._show(case, list(case.run.models), node_slip):
-            self._set_model_boxes(self.explorer.models)
+        models = self.models_to_run(case, case.run.models)
+        self._set_model_boxes(models)
+        if not self._show(case, models, node_slip):
+            if self.explorer is not None:
+                self._set_model_boxes(self.explorer.models)
             return False
         return True
 
@@ -453,13 +462,14 @@ class TrackcalcApp(widgets.VBox):
 
     def set_models(self, models) -> bool:
         """Show other models of the same case, keeping the controls where they are."""
-        models = [m for m in MODEL_NAMES if m in models]
+        models = self.models_to_run(self.case, models)
         if not models:
             self._say("Tick at least one model.", error=True)
             return False
         if not self._show(self.case, models, self.explorer.slip_slider.value / 100.0,
                           keep_controls=True):
             return False
+        self._set_model_boxes(models)
         self._say(f"Models: {', '.join(MODEL_LABELS[m] for m in models)}.")
         return True
 
@@ -470,8 +480,29 @@ class TrackcalcApp(widgets.VBox):
         -------
         bytes or None
             the ``.xlsx`` file (:func:`workbook_bytes` of the explorer's
-            current case, models, sweep and node slip), None if it failed
+            current case, models, sweep and node slip), None if it failed or
+            was refused: while the controls describe a case the plots cannot
+            show (the explorer's ``error``) nothing is exported, since the
+            workbook would hold the last valid case under other values.
+            :attr:`message` says "Writing…" while it builds the workbook
         """
+        if self._busy.running:
+            return None
+        ex = self.explorer
+        ex.apply_pending()
+        if ex.error:
+            self._say(f"Not exported: the controls describe a case that cannot be computed "
+                      f"({ex.error}). The plots still show the last valid case; change the "
+                      "controls (or reset them to the case) and export again.", error=True)
+            self._mark_download()
+            return None
+        return self._busy.run(self._build_download)
+
+    def _show_writing(self, text: str) -> None:
+        self.message.value = text
+        self.download.value = ""
+
+    def _build_download(self) -> bytes | None:
         ex = self.explorer
         node_slip = ex.slip_slider.value / 100.0
         try:
@@ -695,170 +726,3 @@ def build_app(case=None) -> TrackcalcApp:
     >>> app.explorer.close()
     """
     return TrackcalcApp(case)
-
-
-# --------------------------------------------------------------------------- the server
-
-
-def voila_command(port: int, notebook=NOTEBOOK, python: str | None = None) -> list[str]:
-    """Voilà's command line for the app on 127.0.0.1.
-
-    Parameters
-    ----------
-    port : int
-        the port; Voilà does not try another if it is taken [-]
-    notebook : str or Path, optional
-        the notebook to serve [-]
-    python : str, optional
-        the Python that runs Voilà (and so its kernel); default this one [-]
-
-    Returns
-    -------
-    list of str
-
-    Examples
-    --------
-    >>> voila_command(8866, "app.ipynb", python="python")[:4]
-    ['python', '-m', 'voila', 'app.ipynb']
-    >>> "--Voila.ip=127.0.0.1" in voila_command(8866)
-    True
-    """
-    return [python or sys.executable, "-m", "voila", str(notebook), "--no-browser",
-            f"--port={int(port)}", "--Voila.ip=127.0.0.1", "--Voila.port_retries=0",
-            "--theme=light", "--Voila.log_level=WARN"]
-
-
-def app_environment(case=None, base=None) -> dict:
-    """The server's environment: ``base`` (default ``os.environ``) with the case path.
-
-    Parameters
-    ----------
-    case : str or Path, optional
-        the case file; made absolute, since the kernel runs in the notebook's
-        folder.  None removes :data:`ENV_CASE` [-]
-    base : mapping, optional
-        the environment to start from [-]
-
-    Returns
-    -------
-    dict
-
-    Examples
-    --------
-    >>> env = app_environment("case.toml", base={})
-    >>> Path(env[ENV_CASE]).is_absolute()
-    True
-    """
-    env = dict(os.environ if base is None else base)
-    env.pop(ENV_CASE, None)
-    if case:
-        env[ENV_CASE] = str(Path(case).resolve())
-    return env
-
-
-def _port_is_free(port: int) -> bool:
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
-        try:
-            s.bind(("127.0.0.1", port))
-        except OSError:
-            return False
-    return True
-
-
-def free_port() -> int:
-    """A TCP port of 127.0.0.1 that nothing listens on now."""
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def _listening(port: int) -> bool:
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
-        s.settimeout(0.5)
-        return s.connect_ex(("127.0.0.1", port)) == 0
-
-
-def _stop(proc: subprocess.Popen, timeout: float = 15.0) -> None:
-    """Stop the server: SIGTERM (Voilà then shuts its kernels down), SIGKILL if it hangs."""
-    if proc.poll() is None:
-        proc.terminate()
-    try:
-        proc.wait(timeout)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        proc.wait(5.0)
-
-
-def _error(text: str) -> int:
-    print(f"trackcalc: error: {text}", file=sys.stderr)
-    return 2
-
-
-def main(case=None, port=None, open_browser=True) -> int:
-    """``trackcalc app``: serve the dashboard on 127.0.0.1 until Ctrl-C.
-
-    Parameters
-    ----------
-    case : str or Path, optional
-        the case file or workbook to open with; checked before the server
-        starts [-]
-    port : int, optional
-        the port; default :data:`DEFAULT_PORT`, or a free one if it is taken [-]
-    open_browser : bool, optional
-        open the page in the default browser once the server listens [-]
-
-    Returns
-    -------
-    int
-        the exit status: 0 after Ctrl-C (or SIGTERM), 2 if the app cannot
-        start (Voilà missing, an unreadable case, a port in use), the
-        server's status if it stops by itself
-
-    Raises
-    ------
-    TrackcalcError
-        for a case file that cannot be read.
-    """
-    if importlib.util.find_spec("voila") is None:
-        return _error(INSTALL_HINT)
-    if case:
-        path = Path(case)
-        if path.suffix.lower() == ".xlsx":
-            read_workbook(path)
-        else:
-            load_case(path)
-    if port is None:
-        port = DEFAULT_PORT if _port_is_free(DEFAULT_PORT) else free_port()
-    elif not _port_is_free(port):
-        return _error(f"--port {port}: the port is in use on 127.0.0.1")
-    url = f"http://127.0.0.1:{port}/"
-    proc = subprocess.Popen(voila_command(port), env=app_environment(case),
-                            stdin=subprocess.DEVNULL)
-
-    def on_term(signum, frame):
-        raise KeyboardInterrupt
-
-    previous = signal.signal(signal.SIGTERM, on_term)
-    try:
-        deadline = time.monotonic() + START_TIMEOUT_S
-        while not _listening(port):
-            if proc.poll() is not None:
-                return _error(f"the app server stopped at start (exit status {proc.returncode})")
-            if time.monotonic() > deadline:
-                _stop(proc)
-                return _error(f"the app server did not listen on {url} within "
-                              f"{START_TIMEOUT_S:.0f} s")
-            time.sleep(0.1)
-        print(f"trackcalc app: {url}  (Ctrl-C to stop)", flush=True)
-        if open_browser:
-            webbrowser.open(url)
-        return proc.wait()
-    except KeyboardInterrupt:
-        # a Ctrl-C in the terminal reached the server too (same process group)
-        _stop(proc)
-        print("trackcalc app: stopped", flush=True)
-        return 0
-    finally:
-        signal.signal(signal.SIGTERM, previous)
-        if proc.poll() is None:
-            _stop(proc)
