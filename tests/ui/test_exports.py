@@ -121,9 +121,9 @@ def test_export_button_without_a_kernel_says_what_it_does():
     ex = ExportButton({"06_uncertainty.xlsx": b"", "06_bands.csv": ""})
     bundle = ex._repr_mimebundle_()
     assert "application/vnd.jupyter.widget-view+json" in bundle
-    assert bundle["text/plain"] == ("ExportButton: Run the notebook to get the Export button: "
-                                    "it writes 06_uncertainty.xlsx, 06_bands.csv beside this "
-                                    "notebook.")
+    assert bundle["text/plain"] == ("ExportButton: Run the notebook to get the button "
+                                    "“Export”: it writes 06_uncertainty.xlsx, 06_bands.csv "
+                                    "beside this notebook.")
     assert "VBox" not in bundle["text/plain"]
 
 

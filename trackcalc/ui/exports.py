@@ -305,8 +305,8 @@ class ExportButton:
         """Display as :attr:`widget`; without a kernel, one line says what the button does."""
         bundle = self.widget._repr_mimebundle_(**kwargs)
         names = ", ".join(self.files)
-        text = f"Run the notebook to get the {self.button.description} button: it writes " \
-               f"{names} beside this notebook."
+        text = f"Run the notebook to get the button “{self.button.description}”: it " \
+               f"writes {names} beside this notebook."
         bundle["text/plain"] = f"ExportButton: {text}"
         bundle["text/html"] = f"<p><i>{html.escape(text)}</i></p>"
         return bundle
