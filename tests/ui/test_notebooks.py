@@ -1,4 +1,4 @@
-"""The stored notebooks as files: what the reader sees, what JupyterLab writes back, what git ignores.
+"""The stored notebooks as files: what the reader sees, what JupyterLab saves, what git ignores.
 
 nbval runs them (``python -m pytest notebooks``); these tests read them: no harness text
 for the reader (nbval's markers are cell tags, the regeneration command is in the README's

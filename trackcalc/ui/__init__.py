@@ -10,8 +10,8 @@ explorers), :mod:`.widgets` (the track-model explorer), :mod:`.soil_widgets`
 (the soil-curve explorer), :mod:`.exports` (files written beside a notebook:
 free names, download links, "Writing…", the notebooks' Export button),
 :mod:`.app` (the code-free dashboard that ``trackcalc app`` serves with Voilà)
-and :mod:`.appserver` (that server: its kernels, its guards, its log).  The plots draw what the models hand
-over; nothing here imports the geometry, profile, contact or pressure
-equations.  They import matplotlib and ipywidgets, which ``import trackcalc``
-never loads.
+and :mod:`.appserver` (that server: its kernels, its guards, its log).  The
+plots draw what the models hand over; nothing here imports the geometry,
+profile, contact or pressure equations.  They import matplotlib and
+ipywidgets, which ``import trackcalc`` never loads.
 """
