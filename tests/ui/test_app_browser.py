@@ -209,8 +209,11 @@ UPLOAD_LABEL = """() => {
 def test_the_upload_button_reads_open_case_file_without_a_count(page):
     # ipywidgets writes "Open case file (0)", the number of files it holds (always 0 here)
     assert page.evaluate(UPLOAD_LABEL) == "Open case file"
-    box = page.locator(".trackcalc-upload").bounding_box()
-    assert box["width"] > 0 and box["height"] > 0
+    # as wide as the button beside it (a width in em would shrink with its font size of 0)
+    upload = page.locator(".trackcalc-upload").bounding_box()
+    beside = page.locator("button", has_text="Built-in default case").bounding_box()
+    assert upload["width"] == pytest.approx(beside["width"], abs=2.0)
+    assert upload["height"] == pytest.approx(beside["height"], abs=2.0)
 
 
 def test_untouched_the_page_shows_the_starting_case_and_exports_it_exactly(page, files):

@@ -332,7 +332,8 @@ class TrackcalcApp(widgets.VBox):
             accept=".toml,.xlsx", multiple=False, description="Open case file",
             tooltip="A .toml case file, or an .xlsx workbook that trackcalc wrote "
                     "(its Inputs sheet may be edited)",
-            layout=widgets.Layout(width="14em"))
+            # its font size is 0 (_UPLOAD_STYLE): a width in em would be 0 too
+            layout=widgets.Layout(width="calc(14 * var(--jp-widgets-font-size, 13px))"))
         self.upload.add_class("trackcalc-upload")
         self.default_button = widgets.Button(description="Built-in default case",
                                              tooltip="The chapter's prototype on the Table 4.1 "

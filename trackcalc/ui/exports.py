@@ -33,7 +33,7 @@ __all__ = ["WRITING", "free_path", "mime_type", "download_link", "write_beside",
            "ExportButton"]
 
 #: What an export shows while it writes (HTML; the CSS class is for the browser tests).
-WRITING = "<span class='trackcalc-writing' style='color:#555'>⏳ Writing…</span>"
+WRITING = "<span class='trackcalc-writing' style='color:#555'>Writing…</span>"
 
 #: Media types of the files the notebooks write, by suffix.
 _MIME = {".xlsx": MIME_XLSX, ".toml": MIME_TOML, ".csv": "text/csv"}
@@ -259,6 +259,7 @@ class ExportButton:
             description, "trackcalc-export",
             tooltip or "Write " + ", ".join(self.files) + " beside this notebook (an "
                        "existing file is never replaced)", icon="download")
+        self.button.layout.align_self = "flex-start"  # its own width, not the cell's
         self.status = widgets.HTML()
         self.status.add_class("trackcalc-export-status")
         self.widget = widgets.VBox([self.button, self.status])
