@@ -12,7 +12,13 @@ import pytest
 
 from trackcalc import default_case, sweep
 from trackcalc.analysis.sampling import sample_values
-from trackcalc.analysis.uncertainty import delta_method, monte_carlo, running_statistics
+from trackcalc.analysis.uncertainty import (
+    delta_method,
+    monte_carlo,
+    monte_carlo_chunks,
+    monte_carlo_memory,
+    running_statistics,
+)
 from trackcalc.core.errors import InputError
 from trackcalc.models.case import Uncertainty
 
@@ -133,3 +139,89 @@ def test_running_statistics_and_refusals():
         delta_method(default_case(), "uniform")
     with pytest.raises(InputError, match="unknown model"):
         monte_carlo(uncertain(), "tank", n=10)
+
+
+def test_progress_is_told_each_model_its_start_and_its_chunks():
+    """Issue 17: ``progress(model, done, total)``, first ``done = 0`` as a model starts, so
+    that the command line can time each model and estimate it from its first chunk."""
+    case = uncertain()
+    calls = []
+    monte_carlo(case, ["uniform", "rigid"], n=300, seed=1, slip=[0.2],
+                progress=lambda *a: calls.append(a))
+    for m in ("uniform", "rigid"):
+        mine = [done for model, done, total in calls if model == m]
+        assert mine[0] == 0 and mine[-1] == 300 and mine == sorted(mine), (m, mine)
+        assert all(total == 300 for model, _, total in calls if model == m)
+        assert [d for d, _ in monte_carlo_chunks(m, 300)] == mine[:-1]
+    assert [c[0] for c in calls] == sorted((c[0] for c in calls), key=["uniform",
+                                                                      "rigid"].index)
+    # the rigid model's first chunk is small (about 1 %: the estimate comes early), the
+    # uniform model's the issue 12 chunk of a twentieth
+    assert [d for m, d, _ in calls if m == "rigid"][1] == 3
+    assert [d for m, d, _ in calls if m == "uniform"][1] == 15
+
+
+def test_the_chunks_of_the_vectorised_models_are_those_of_issue_12():
+    """So that their node sums round as before (the bands unchanged to the last bit on one
+    machine): chunks of a twentieth, serially; on an executor at least 4 blocks of 512 sets
+    a worker; the rigid and flexible models, solved set by set, start with a small one."""
+    class Pool:
+        _max_workers = 3
+
+    for n in (1, 7, 20, 300, 2000, 10_001):
+        step = max(1, n // 20)
+        old = [(s, min(n, s + step)) for s in range(0, n, step)]
+        assert monte_carlo_chunks("trapezoidal", n) == old
+        assert monte_carlo_chunks("uniform", n, chunk_size=64) == [
+            (s, min(n, s + 64)) for s in range(0, n, 64)]
+        pooled = max(step, 4 * 512 * 3)
+        assert monte_carlo_chunks("uniform", n, Pool()) == [
+            (s, min(n, s + pooled)) for s in range(0, n, pooled)]
+        wheeled = monte_carlo_chunks("flexible", n)
+        assert wheeled[0] == (0, min(n, step, max(1, -(-n // 100))))
+        assert [a for a, _ in wheeled[1:]] == [b for _, b in wheeled[:-1]] and \
+            wheeled[-1][1] == n
+        first = monte_carlo_chunks("rigid", n, Pool())[0]
+        assert first[1] >= min(n, 3)  # a set for every worker
+
+
+def test_the_wheeled_models_give_the_same_numbers_however_the_samples_are_cut():
+    """The rigid model solves set by set (the serial loop of batch_sweep): the new small
+    first chunk cannot change a number, bit for bit."""
+    case = uncertain()
+    a = monte_carlo(case, "rigid", n=40, seed=3, slip=[0.1, 0.3])
+    b = monte_carlo(case, "rigid", n=40, seed=3, slip=[0.1, 0.3], chunk_size=40)
+    for col in a.values["rigid"]:
+        np.testing.assert_array_equal(a.values["rigid"][col], b.values["rigid"][col])
+
+
+def test_the_memory_estimate_lies_above_the_measured_peak():
+    """tracemalloc sees numpy's buffers: the peak of monte_carlo and its tables against
+    monte_carlo_memory, which the command line checks before any work."""
+    import tracemalloc
+
+    case = uncertain()
+    monte_carlo(case, ["uniform", "rigid"], n=8, slip=[0.1, 0.2])  # one-time caches
+    for models, n, slips in ((["uniform", "trapezoidal"], 20_000, 25), (["uniform"], 3000, 61),
+                             (["rigid"], 30, 25)):
+        tracemalloc.start()
+        try:
+            b = monte_carlo(case, models, n=n, slip=np.linspace(0, 0.6, slips))
+            b.table(), b.derived()
+            peak = tracemalloc.get_traced_memory()[1]
+        finally:
+            tracemalloc.stop()
+        need = monte_carlo_memory(n, len(models), slips, 3)
+        assert peak <= need, (models, peak, need)
+        if n > 1000:  # where the counts, not the fixed working memory, make the peak
+            assert peak > 0.5 * need, (models, peak, need)
+
+
+def test_one_sample_says_why_it_has_no_spread_and_a_seed_is_from_zero():
+    b = monte_carlo(uncertain(), "uniform", n=1, slip=SLIPS)
+    assert np.isnan(b.table()["drawbar_pull_N_sd"]).all()
+    assert ("uniform: 1 sample solved: one sample has no spread, so its sd is NaN and its "
+            "percentiles are that sample's values") in b.describe()
+    assert "no spread" not in monte_carlo(uncertain(), "uniform", n=2, slip=SLIPS).describe()
+    with pytest.raises(InputError, match=r"seed = -1 must be a whole number >= 0"):
+        monte_carlo(uncertain(), "uniform", n=4, seed=-1)

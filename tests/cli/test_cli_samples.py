@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import io
 import os
 
 import numpy as np
@@ -11,7 +10,6 @@ import pytest
 
 from trackcalc import cli, load_case
 from trackcalc.analysis.uncertainty import monte_carlo
-from trackcalc.cli import run as cli_run
 from trackcalc.iotools.soiltoml import case_text
 
 SOIL = """[soil]
@@ -101,27 +99,19 @@ def test_samples_on_a_process_pool_equal_the_serial_run(case_file, tmp_path, cap
     assert_same_bands(a, b)
 
 
-def test_progress_shows_only_on_a_terminal_after_the_wait():
-    class Tty(io.StringIO):
-        def isatty(self):
-            return True
-
-    old = cli.sys.stderr
-    try:
-        cli.sys.stderr = Tty()
-        p = cli_run._Progress("samples", after_s=0.0)
-        p(50, 200)
-        p.close()
-        shown = cli.sys.stderr.getvalue()
-        cli.sys.stderr = io.StringIO()  # not a terminal: nothing
-        q = cli_run._Progress("samples", after_s=0.0)
-        q(50, 200)
-        q.close()
-        quiet = cli.sys.stderr.getvalue()
-    finally:
-        cli.sys.stderr = old
-    assert "\rsamples 50/200 (25 %)" in shown and shown.endswith("\n")
-    assert quiet == ""
+def test_progress_estimate_and_times_on_stderr(case_file, run_main):
+    """Each model's time at the end (and, the models being quick, no estimate); the bands
+    on stdout unchanged.  Before issue 17 a run printed nothing on stderr."""
+    code, out, err = run_main("run", case_file, "--model", "uniform,trapezoidal,rigid",
+                              "--slip", "0:0.4:3", "--samples", "20")
+    assert code == 0, err
+    lines = err.splitlines()
+    assert [ln.split(":")[0] for ln in lines[:3]] == ["uniform", "trapezoidal", "rigid"], err
+    for ln in lines[:3]:
+        assert " 20 samples in " in ln and " a sample)" in ln, ln
+    assert lines[3].startswith("3 models, 20 samples each, and the first-order sd: "), err
+    assert len(lines) == 4 and "\r" not in err  # not a terminal: plain lines only
+    assert "Monte Carlo: 20 samples (seed 0)" in out and "samples in" not in out
 
 
 @pytest.mark.skipif(os.environ.get("CI", "").lower() != "true" and

@@ -33,14 +33,15 @@ import numpy as np
 import pandas as pd
 
 from ..core.errors import InputError
+from ..core.parameters import FLAT_MODELS
 from ..models.batch import FLAT_CHUNK, NUMERIC_COLUMNS, batch_sweep
 from ..models.case import Case
 from ..models.results import check_slip
 from ..models.sweep import MODELS
 from .sampling import Samples, case_uncertainty, sample_values
 
-__all__ = ["Bands", "monte_carlo", "delta_method", "running_statistics", "STATISTICS",
-           "DERIVED"]
+__all__ = ["Bands", "monte_carlo", "monte_carlo_chunks", "monte_carlo_memory", "delta_method",
+           "running_statistics", "STATISTICS", "DERIVED", "WORKING_MEMORY"]
 
 #: The statistics of each result column in a band table, as column suffixes.
 STATISTICS = ("mean", "sd", "q025", "q500", "q975")
@@ -54,6 +55,10 @@ DERIVED = {
 }
 
 _DELTA_STEP = 1e-3  # central-difference step, in standard deviations
+
+#: The memory a model's solve works in beside the results, about (caches, a wheeled
+#: model's Newton arrays), in :func:`monte_carlo_memory` [bytes].
+WORKING_MEMORY = 16_000_000
 
 
 @dataclass(frozen=True, eq=False)
@@ -129,6 +134,12 @@ class Bands:
                 first = next(iter(self.errors[m].values()))
                 lines.append(f"{m}: {n_bad} of {self.ok[m].size} samples refused by the model "
                              f"and left out (first: {first})")
+            n_ok = int(self.ok[m].sum())
+            if n_ok == 1:  # the sd columns are NaN: say why
+                lines.append(f"{m}: 1 sample solved: one sample has no spread, so its sd is "
+                             "NaN and its percentiles are that sample's values")
+            elif n_ok == 0:
+                lines.append(f"{m}: no sample solved: its bands are NaN")
         return "\n".join(lines)
 
 
@@ -155,6 +166,73 @@ def _models(case, models):
     return models
 
 
+def _workers(executor) -> int:
+    """The workers an executor offers (a process pool's ``max_workers``; else 2)."""
+    return 1 if executor is None else getattr(executor, "_max_workers", None) or 2
+
+
+def monte_carlo_chunks(model: str, n: int, executor=None, chunk_size=None) -> list:
+    """Where :func:`monte_carlo` cuts a model's ``n`` samples: ``(start, stop)`` pairs.
+
+    About 20 chunks, so that a progress display moves; on an executor, the
+    uniform and trapezoidal models' chunks hold at least 4 blocks of
+    :data:`~trackcalc.models.batch.FLAT_CHUNK` sets a worker (the chunks of these
+    vectorised models are those of issue 12, so that their sums round as they
+    did), the rigid and flexible models' at least 4 sets a worker.  The rigid
+    and flexible models, solved set by set (the same numbers however the sets
+    are cut), start with a small chunk, about 1 % of the samples and at least
+    one set a worker: the time it takes, extrapolated, is the estimate a
+    progress display gives before the long part starts.
+
+    Examples
+    --------
+    >>> monte_carlo_chunks("flexible", 2000)[:3]
+    [(0, 20), (20, 100), (100, 200)]
+    >>> monte_carlo_chunks("trapezoidal", 2000)[:2]
+    [(0, 100), (100, 200)]
+    """
+    n = int(n)
+    workers = _workers(executor)
+    if chunk_size:
+        step = first = int(chunk_size)
+    elif model in FLAT_MODELS:
+        step = max(1, n // 20)
+        if executor is not None:
+            step = max(step, 4 * FLAT_CHUNK * workers)
+        first = step
+    else:
+        step = max(1, n // 20, 4 * workers if executor is not None else 1)
+        first = min(step, max(workers, -(-n // 100)))
+    bounds = sorted({0, min(first, n), n, *range(step, n, step)})
+    return list(zip(bounds[:-1], bounds[1:], strict=True))
+
+
+def monte_carlo_memory(n: int, models: int, slips: int, keys: int) -> int:
+    """About the most memory :func:`monte_carlo` holds at once for these counts [bytes].
+
+    ``n`` samples of ``keys`` uncertain values, each solved by ``models``
+    models at ``slips`` slips.  What is kept: the 8 numeric columns
+    (:data:`~trackcalc.models.batch.NUMERIC_COLUMNS`) of every model, sample
+    and slip, 8 bytes each, and while a model's chunks are joined a second
+    copy of that model's; the chunk being solved with every column of the
+    sweep (about 30) for a twentieth of the samples; the percentiles' copy of
+    one column; the draws of the sampler (twice the samples, a few
+    temporaries); and 16 MB for the solvers' working arrays, whatever the
+    counts.  Measured peaks lie below it, at 0.8-0.9 of it for large counts
+    (``tests/analysis/test_uncertainty.py``).
+
+    Examples
+    --------
+    >>> round(monte_carlo_memory(2000, 4, 25, 4) / 1e6, 1)   # the README's line, MB
+    33.9
+    """
+    column = 8 * int(n) * int(slips)  # one result column of one model
+    kept = len(NUMERIC_COLUMNS) * column * (int(models) + 1)
+    solving = 30 * column // 20 + 2 * column
+    sampling = 8 * 2 * int(n) * int(keys) * 4
+    return int(kept + solving + sampling + WORKING_MEMORY)
+
+
 def monte_carlo(case: Case, models=None, n=1000, seed=0, slip=None, *, executor=None,
                 progress=None, chunk_size=None) -> Bands:
     """Monte Carlo bands of the results: ``n`` samples of the case's uncertain values.
@@ -168,7 +246,7 @@ def monte_carlo(case: Case, models=None, n=1000, seed=0, slip=None, *, executor=
     n : int, optional
         number of samples [-]
     seed : int, optional
-        the sampler's seed: the same seed gives the same bands, on any
+        the sampler's seed, >= 0: the same seed gives the same bands, on any
         executor [-]
     slip : array_like, optional
         default the case's ``[run] slip`` [-]
@@ -176,7 +254,9 @@ def monte_carlo(case: Case, models=None, n=1000, seed=0, slip=None, *, executor=
         where to solve the samples (a process pool, a dask client's
         executor); default here
     progress : callable, optional
-        ``progress(done, total)`` after each chunk of samples [-]
+        ``progress(model, done, total)``: once with ``done = 0`` as a model
+        starts, then after each of its chunks (:func:`monte_carlo_chunks`),
+        ``done`` of its ``total`` samples solved [-]
     chunk_size : int, optional
         samples per chunk (progress and executor granularity) [-]
 
@@ -197,33 +277,30 @@ def monte_carlo(case: Case, models=None, n=1000, seed=0, slip=None, *, executor=
     (15132, 220)
     """
     models = _models(case, models)
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise InputError(f"seed = {seed!r} must be a whole number >= 0")
     i = np.atleast_1d(check_slip(case.run.slip if slip is None else slip)).ravel()
     samples = sample_values(case, n, seed)
+    count = samples.values.shape[0]
     values, ok, errors = {}, {}, {}
-    total = len(models) * samples.values.shape[0]
-    done = 0
-    if chunk_size:
-        step = int(chunk_size)
-    else:  # about 20 progress steps; on an executor, chunks that keep every worker busy
-        step = max(1, samples.values.shape[0] // 20)
-        if executor is not None:
-            workers = getattr(executor, "_max_workers", None) or 2
-            step = max(step, 4 * FLAT_CHUNK * workers)
     for m in models:
+        if progress is not None:
+            progress(m, 0, count)
         parts = []
-        for s in range(0, samples.values.shape[0], step):
-            parts.append(batch_sweep(case, m, samples.names, samples.values[s:s + step], i,
-                                     executor=executor))
-            done += parts[-1].ok.size
+        for a, b in monte_carlo_chunks(m, count, executor, chunk_size):
+            part = batch_sweep(case, m, samples.names, samples.values[a:b], i,
+                               executor=executor)
+            # only the columns the bands need are kept: a third of the memory of them all
+            parts.append((part.ok, part.errors, {c: part.columns[c] for c in NUMERIC_COLUMNS}))
             if progress is not None:
-                progress(done, total)
-        values[m] = {c: np.concatenate([p.columns[c] for p in parts]) for c in NUMERIC_COLUMNS}
-        ok[m] = np.concatenate([p.ok for p in parts])
+                progress(m, b, count)
+        values[m] = {c: np.concatenate([p[2][c] for p in parts]) for c in NUMERIC_COLUMNS}
+        ok[m] = np.concatenate([p[0] for p in parts])
         errors[m] = {}
         offset = 0
-        for p in parts:
-            errors[m].update({offset + k: v for k, v in p.errors.items()})
-            offset += p.ok.size
+        for part_ok, part_errors, _ in parts:
+            errors[m].update({offset + k: v for k, v in part_errors.items()})
+            offset += part_ok.size
     return Bands(case, tuple(models), i, samples, values, ok, errors)
 
 

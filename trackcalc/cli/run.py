@@ -32,6 +32,7 @@ from ..reports.bandsheet import bands_csv_text
 from ..reports.tables import format_bands, format_table
 from .common import parse_models, parse_slip_range
 from .console import is_terminal, print_warnings, say
+from .progress import SampleProgress, duration_text
 
 __all__ = ["cmd_run", "TERMINAL_ROWS"]
 
@@ -92,30 +93,6 @@ def cmd_run(args, outputs: OutputTransaction) -> int:
     return 0
 
 
-class _Progress:
-    """``samples 1200/4000 (30 %)`` on stderr, redrawn in place: only on a terminal, and
-    only once a run has taken a couple of seconds (a short run prints nothing)."""
-
-    def __init__(self, what: str, after_s: float = 2.0):
-        self.what, self.after_s, self.start = what, after_s, time.perf_counter()
-        self.shown = False
-        self.live = is_terminal(sys.stderr)
-
-    def __call__(self, done: int, total: int) -> None:
-        elapsed = time.perf_counter() - self.start
-        if not self.live or (elapsed < self.after_s and not self.shown):
-            return
-        self.shown = True
-        sys.stderr.write(f"\r{self.what} {done}/{total} ({100 * done / total:.0f} %), "
-                         f"{elapsed:.0f} s")
-        sys.stderr.flush()
-
-    def close(self) -> None:
-        if self.shown:
-            sys.stderr.write("\n")
-            sys.stderr.flush()
-
-
 def _executor(args):
     """The executor of ``--processes N`` or ``--scheduler ADDRESS``, and what closes it."""
     if args.processes is not None and args.scheduler:
@@ -141,11 +118,16 @@ def _executor(args):
 
 
 def _run_samples(args, case, models):
-    """The Monte Carlo bands of ``run --samples``: printed, returned for the -o files."""
+    """The Monte Carlo bands of ``run --samples``: printed, returned for the -o files.
+
+    Progress, an estimate before a long model and each model's time go to
+    stderr (:class:`~trackcalc.cli.progress.SampleProgress`); the bands to stdout.
+    """
     if args.samples < 1:
         raise CaseFileError(f"--samples {args.samples} must be a whole number >= 1")
     executor, close = _executor(args)
-    progress = _Progress("samples")
+    progress = SampleProgress()
+    start = time.perf_counter()
     try:
         bands = monte_carlo(case, models, n=args.samples, seed=args.seed, slip=case.run.slip,
                             executor=executor, progress=progress)
@@ -153,6 +135,9 @@ def _run_samples(args, case, models):
     finally:
         progress.close()
         close()
+    if len(models) > 1:
+        say(f"{len(models)} models, {args.samples} samples each, and the first-order sd: "
+            f"{duration_text(time.perf_counter() - start)}", file=sys.stderr)
     say()
     say(format_bands(bands, first_order))
     return bands
