@@ -10,6 +10,8 @@ import pytest
 
 from trackcalc import cli, load_case
 from trackcalc.analysis.uncertainty import monte_carlo
+from trackcalc.cli import run as cli_run
+from trackcalc.iotools.casefile import default_case_text
 from trackcalc.iotools.soiltoml import case_text
 
 SOIL = """[soil]
@@ -75,6 +77,114 @@ def test_samples_need_an_uncertain_case_and_sensible_options(tmp_path, capsys):
         assert message in err and err.count("\n") == 1, (argv, err)
 
 
+def test_no_uncertainty_is_refused_before_the_table(case_file, tmp_path, run_main):
+    """Issue 17: the error came after the whole table was printed; now before any work,
+    as a bad -o is, with the case it is about."""
+    code, out, err = run_main("run", "--samples", "10")
+    assert code == 2 and out == "", out
+    assert err == ("trackcalc: error: --samples 10: the built-in case gives no uncertainty: "
+                   "write a value as { value = ..., sd = ... } in the case file "
+                   "(docs/case-file.md)\n")
+    plain = tmp_path / "plain.toml"
+    plain.write_text(default_case_text(), encoding="utf-8")
+    code, out, err = run_main("run", plain, "--samples", "10", "-o", tmp_path / "b.csv")
+    assert code == 2 and out == "" and f"{plain} gives no uncertainty" in err
+    assert not (tmp_path / "b.csv").exists()
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--samples", "1"], "--samples 1 must be a whole number >= 2: one sample has no spread"),
+    (["--samples", "-3"], "--samples -3 must be a whole number >= 2"),
+    (["--samples", str(10 ** 12)], "is more than 1,000,000, the most run --samples takes"),
+    (["--samples", "4", "--seed", "-1"], "--seed -1 must be a whole number >= 0"),
+    (["--samples", "4", "--processes", "1000000"],
+     "--processes 1000000 is outside the valid range [1, 256]"),
+    (["--samples", "4", "--processes", "-2"], "--processes -2 is outside the valid range"),
+    (["--samples", "4", "--connect-timeout", "5"], "give --scheduler tcp://HOST:PORT too"),
+    (["--samples", "4", "--scheduler", "tcp://127.0.0.1:1", "--connect-timeout", "0"],
+     "--connect-timeout 0 is outside the valid range (0, 300] s"),
+    (["--samples", "4", "--scheduler", "tcp://127.0.0.1:1", "--connect-timeout", "nan"],
+     "--connect-timeout nan is outside"),
+])
+def test_sample_options_are_refused_in_one_line_before_any_work(case_file, argv, message,
+                                                                 run_main):
+    """Issue 17's fuzz: --seed -1 gave a traceback, --samples 1 NaN sd columns without a
+    word, 10^12 samples an impossible allocation, --processes 1000000 forked to the
+    process limit.  Each is now one line before the table."""
+    code, out, err = run_main("run", case_file, "--model", "uniform", *argv)
+    assert code == 2 and out == "", (argv, out)
+    assert err.startswith("trackcalc: error: ") and err.count("\n") == 1, err
+    assert message in err, err
+
+
+def test_samples_beyond_the_memory_are_refused_with_the_most_that_fit(case_file, monkeypatch,
+                                                                      run_main):
+    """The estimate of monte_carlo_memory against half the machine's memory (here made
+    100 MB, so that the test does not depend on the machine): the line says how much,
+    and the most samples that fit."""
+    monkeypatch.setattr(cli_run, "memory_budget", lambda: 50_000_000)
+    monkeypatch.setattr("trackcalc.cli.limits.memory_budget", lambda: 50_000_000)
+    code, out, err = run_main("run", case_file, "--model", "uniform,trapezoidal", "--slip",
+                              "0:0.6:61", "--samples", "500000")
+    assert code == 2 and out == ""
+    need = cli_run.monte_carlo_memory(500_000, 2, 61, 3)
+    assert (f"--samples 500000 of 2 models at 61 slips needs about {need / 1e9:.2g} GB of "
+            "memory, more than half of this machine's 100 MB: give at most") in err, err
+    most = int(err.split("give at most ")[1].split()[0])
+    assert cli_run.monte_carlo_memory(most, 2, 61, 3) <= 50_000_000
+    assert cli_run.monte_carlo_memory(int(most * 1.05), 2, 61, 3) > 50_000_000
+    assert err.count("\n") == 1
+
+
+def test_progress_estimate_and_times_on_stderr(case_file, run_main):
+    """Each model's time at the end (and, the models being quick, no estimate); the bands
+    on stdout unchanged.  Before issue 17 a run printed nothing on stderr."""
+    code, out, err = run_main("run", case_file, "--model", "uniform,trapezoidal,rigid",
+                              "--slip", "0:0.4:3", "--samples", "20")
+    assert code == 0, err
+    lines = err.splitlines()
+    assert [ln.split(":")[0] for ln in lines[:3]] == ["uniform", "trapezoidal", "rigid"], err
+    for ln in lines[:3]:
+        assert " 20 samples in " in ln and " a sample)" in ln, ln
+    assert lines[3].startswith("3 models, 20 samples each, and the first-order sd: "), err
+    assert len(lines) == 4 and "\r" not in err  # not a terminal: plain lines only
+    assert "Monte Carlo: 20 samples (seed 0)" in out and "samples in" not in out
+
+
+def test_processes_are_bounded_by_the_work_and_the_cpus(case_file, monkeypatch, run_main):
+    """16 samples of the uniform model are one block of the vectorised solve: no pool at
+    all; 16 of the rigid model at most 16 processes and the CPUs.  The pool is recorded,
+    not started (a thread pool stands in)."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from trackcalc.cli import executors
+
+    made = []
+
+    def pool(max_workers):
+        made.append(max_workers)
+        return ThreadPoolExecutor(max_workers=max_workers)
+
+    monkeypatch.setattr(executors.concurrent.futures, "ProcessPoolExecutor", pool)
+    code, out, err = run_main("run", case_file, "--model", "uniform", "--slip", "0:0.4:3",
+                              "--samples", "16", "--processes", "100")
+    assert code == 0, err
+    assert made == []
+    assert err.splitlines()[0] == ("trackcalc: --processes 100: 1 process, no pool, as 16 "
+                                   "samples of uniform are 1 block of work (the uniform and "
+                                   "trapezoidal models solve 512 samples at once)")
+    monkeypatch.setattr(executors, "available_cpus", lambda: 3)
+    code, out, err = run_main("run", case_file, "--model", "rigid", "--slip", "0:0.4:3",
+                              "--samples", "16", "--processes", "100")
+    assert code == 0, err
+    assert made == [3]
+    assert err.splitlines()[0] == ("trackcalc: --processes 100: 3 processes, as this run may "
+                                   "use 3 CPUs")
+    code, out, err = run_main("run", case_file, "--model", "rigid", "--slip", "0:0.4:3",
+                              "--samples", "16", "--processes", "2")
+    assert code == 0 and made == [3, 2] and "--processes" not in err  # as asked: no line
+
+
 def assert_same_bands(a, b):
     """Two bands CSVs of the same seed: the same notes (after the first line, which names
     the command) and the same numbers to round-off.  The serial run hands batch_sweep
@@ -97,21 +207,6 @@ def test_samples_on_a_process_pool_equal_the_serial_run(case_file, tmp_path, cap
         assert code == 0, capsys.readouterr().err
     capsys.readouterr()
     assert_same_bands(a, b)
-
-
-def test_progress_estimate_and_times_on_stderr(case_file, run_main):
-    """Each model's time at the end (and, the models being quick, no estimate); the bands
-    on stdout unchanged.  Before issue 17 a run printed nothing on stderr."""
-    code, out, err = run_main("run", case_file, "--model", "uniform,trapezoidal,rigid",
-                              "--slip", "0:0.4:3", "--samples", "20")
-    assert code == 0, err
-    lines = err.splitlines()
-    assert [ln.split(":")[0] for ln in lines[:3]] == ["uniform", "trapezoidal", "rigid"], err
-    for ln in lines[:3]:
-        assert " 20 samples in " in ln and " a sample)" in ln, ln
-    assert lines[3].startswith("3 models, 20 samples each, and the first-order sd: "), err
-    assert len(lines) == 4 and "\r" not in err  # not a terminal: plain lines only
-    assert "Monte Carlo: 20 samples (seed 0)" in out and "samples in" not in out
 
 
 @pytest.mark.skipif(os.environ.get("CI", "").lower() != "true" and

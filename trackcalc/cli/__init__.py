@@ -97,16 +97,21 @@ def build_parser() -> argparse.ArgumentParser:
                    help="write the results to OUT.csv (table) or OUT.xlsx (calculation "
                         "workbook); may be repeated")
     p.add_argument("--samples", type=int, metavar="N",
-                   help="Monte Carlo: N samples of the case's uncertain values "
-                        "({ value, sd } in the case file); prints the bands, -o bands.csv "
-                        "writes them, -o book.xlsx adds a Bands sheet")
+                   help="Monte Carlo: N samples (2 to 1,000,000, within half the memory) of "
+                        "the case's uncertain values ({ value, sd } in the case file); "
+                        "prints the bands, -o bands.csv writes them, -o book.xlsx adds a "
+                        "Bands sheet; progress and times on stderr")
     p.add_argument("--seed", type=int, default=0,
-                   help="seed of the samples (default 0): the same seed, the same bands")
+                   help="seed of the samples, >= 0 (default 0): the same seed, the same bands")
     p.add_argument("--processes", type=int, metavar="N",
-                   help="solve the samples in a local pool of N processes")
+                   help="solve the samples in a local pool of up to N processes (1 to 256; "
+                        "no more than the CPUs and the work can use)")
     p.add_argument("--scheduler", metavar="ADDRESS",
-                   help="solve the samples on a dask.distributed cluster, e.g. "
-                        "tcp://127.0.0.1:8786 (pip install 'trackcalc[cluster]')")
+                   help="solve the samples on a dask.distributed cluster, tcp://HOST:PORT, "
+                        "e.g. tcp://127.0.0.1:8786 (pip install 'trackcalc[cluster]')")
+    p.add_argument("--connect-timeout", type=float, metavar="SECONDS",
+                   help="how long --scheduler waits for the scheduler to answer (default 10, "
+                        "at most 300)")
     p = sub.add_parser("init", help="write the default case as a commented TOML file")
     p.add_argument("path", help="where to write the case file")
     p.add_argument("--force", action="store_true", help="overwrite an existing file")

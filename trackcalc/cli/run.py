@@ -11,14 +11,13 @@ local pool (``--processes``) or on a dask cluster (``--scheduler``).
 
 from __future__ import annotations
 
-import concurrent.futures
 import sys
 import time
 import warnings
 from dataclasses import replace
 from pathlib import Path
 
-from ..analysis.uncertainty import delta_method, monte_carlo
+from ..analysis.uncertainty import delta_method, monte_carlo, monte_carlo_memory
 from ..core.errors import CaseFileError, PlausibilityWarning, TrackcalcError
 from ..core.version import __version__
 from ..iotools.atomic import OutputTransaction
@@ -32,6 +31,15 @@ from ..reports.bandsheet import bands_csv_text
 from ..reports.tables import format_bands, format_table
 from .common import parse_models, parse_slip_range
 from .console import is_terminal, print_warnings, say
+from .executors import check_executor_options, connect_timeout, open_executor, probe_scheduler
+from .limits import (
+    MAX_SAMPLES,
+    MIN_SAMPLES,
+    check_memory,
+    check_seed,
+    memory_budget,
+    round_down,
+)
 from .progress import SampleProgress, duration_text
 
 __all__ = ["cmd_run", "TERMINAL_ROWS"]
@@ -61,6 +69,7 @@ def cmd_run(args, outputs: OutputTransaction) -> int:
         start, stop, num = run.slip_start, run.slip_stop, run.slip_num
     label = "--slip " if args.slip else "[run] slip."
     case = replace(case, run=make_run(models, start, stop, num, label=label))
+    _check_samples(args, case, models)  # before any work, as the -o files: a refusal costs nothing
     try:
         df = sweep(case, models, case.run.slip, sinkage=args.sinkage)
     except TrackcalcError as exc:  # a model's refusal: say which file it is about
@@ -93,28 +102,45 @@ def cmd_run(args, outputs: OutputTransaction) -> int:
     return 0
 
 
-def _executor(args):
-    """The executor of ``--processes N`` or ``--scheduler ADDRESS``, and what closes it."""
-    if args.processes is not None and args.scheduler:
-        raise CaseFileError("--processes and --scheduler: give one of them")
-    if args.processes is not None:
-        if args.processes < 1:
-            raise CaseFileError(f"--processes {args.processes} must be a whole number >= 1")
-        ex = concurrent.futures.ProcessPoolExecutor(max_workers=args.processes)
-        return ex, ex.shutdown
-    if args.scheduler:
-        try:  # an optional extra, and a second to import: only when asked for
-            from distributed import Client
-        except ModuleNotFoundError:
-            raise CaseFileError("--scheduler needs dask.distributed: pip install "
-                                "'trackcalc[cluster]'") from None
-        try:
-            client = Client(args.scheduler, timeout="10s")
-        except (OSError, TimeoutError) as exc:
-            raise CaseFileError(f"--scheduler {args.scheduler}: cannot connect ({exc})") \
-                from None
-        return client.get_executor(), client.close
-    return None, lambda: None
+def _check_samples(args, case, models) -> None:
+    """The options of ``--samples`` checked before any work, as the ``-o`` files are.
+
+    The count (:data:`~trackcalc.cli.limits.MIN_SAMPLES` to
+    :data:`~trackcalc.cli.limits.MAX_SAMPLES`, and within the memory budget by
+    :func:`~trackcalc.analysis.uncertainty.monte_carlo_memory`), the seed, the
+    pool or cluster options (:func:`~trackcalc.cli.executors.check_executor_options`)
+    and that the case gives an uncertainty at all; last, that the ``--scheduler``
+    answers (:func:`~trackcalc.cli.executors.probe_scheduler`, within its
+    connect timeout).  A refusal costs nothing; :func:`_run_samples` counts on
+    these checks having been made.
+    """
+    n = args.samples
+    if n is None:
+        return
+    if n < MIN_SAMPLES:
+        why = ("one sample has no spread (its sd would be NaN)" if n == 1
+               else "it is the number of samples")
+        raise CaseFileError(f"--samples {n} must be a whole number >= {MIN_SAMPLES}: {why}; "
+                            "e.g. --samples 1000")
+    if n > MAX_SAMPLES:
+        raise CaseFileError(f"--samples {n} is more than {MAX_SAMPLES:,}, the most run "
+                            "--samples takes: there the Monte Carlo error of a band's sd is "
+                            "0.07 % of it, and more samples change nothing a table shows")
+    check_seed(args.seed)
+    check_executor_options(args)
+    if not case.uncertainty:
+        raise CaseFileError(f"--samples {n}: {args.case or 'the built-in case'} gives no "
+                            "uncertainty: write a value as { value = ..., sd = ... } in the "
+                            "case file (docs/case-file.md)")
+    slips, keys = case.run.slip.size, len(case.uncertainty.names)
+    need = monte_carlo_memory(n, len(models), slips, keys)
+    budget, fixed = memory_budget(), monte_carlo_memory(0, len(models), slips, keys)
+    most = max(0, budget - fixed) * n // (need - fixed) if budget else n  # linear in n
+    check_memory(f"--samples {n} of {len(models)} model{'s' if len(models) > 1 else ''} "
+                 f"at {slips} slip{'s' if slips > 1 else ''}", need,
+                 f"give at most {round_down(most)} samples, or fewer models or slips")
+    if args.scheduler:  # last: it may take up to --connect-timeout
+        probe_scheduler(args.scheduler, connect_timeout(args))
 
 
 def _run_samples(args, case, models):
@@ -123,9 +149,7 @@ def _run_samples(args, case, models):
     Progress, an estimate before a long model and each model's time go to
     stderr (:class:`~trackcalc.cli.progress.SampleProgress`); the bands to stdout.
     """
-    if args.samples < 1:
-        raise CaseFileError(f"--samples {args.samples} must be a whole number >= 1")
-    executor, close = _executor(args)
+    executor, close = open_executor(args, models, args.samples)
     progress = SampleProgress()
     start = time.perf_counter()
     try:
