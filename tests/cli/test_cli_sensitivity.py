@@ -98,6 +98,11 @@ def test_correlated_case_warns_on_one_line_given_the_case(case_file, monkeypatch
     (["--slip", "0.2", "--result", "speed", "--model", "uniform"], "unknown result 'speed'"),
     (["--slip", "0.2", "--keys", "nonsense", "--model", "uniform"], "not a case key"),
     (["--slip", "0.2", "-o", "out.txt"], "unknown output format '.txt'"),
+    # issue 17's fuzz: 2^40 asked for an 80 TiB allocation, 2^20 ran without bound
+    (["--slip", "0.2", "--samples", str(2 ** 40)], f"--samples {2 ** 40} is more than 65536"),
+    (["--slip", "0.2", "--samples", str(2 ** 20)], "the most sensitivity --samples takes"),
+    (["--slip", "0.2", "--seed", "-1"], "--seed -1 must be a whole number >= 0"),
+    (["--slip", "0.2", "--samples", "100000"], "e.g. 65536"),
 ])
 def test_errors_are_one_line(case_file, tmp_path, monkeypatch, argv, match, run_main):
     monkeypatch.chdir(tmp_path)
@@ -111,3 +116,43 @@ def test_bad_output_folder_fails_before_work(case_file, tmp_path, run_main):
     code, out, err = run_main("sensitivity", case_file, "--slip", "0.2", "-o",
                               tmp_path / "no" / "x.csv")
     assert code == 2 and "does not exist" in err and out == ""
+
+
+def test_a_sobol_sample_beyond_the_memory_is_refused_before_any_work(case_file, monkeypatch,
+                                                                     run_main):
+    """The estimate (sobol_memory: the bootstrap's 2 x 999 numbers a base sample and the
+    sets' columns) against half the machine's memory, here made 100 MB."""
+    monkeypatch.setattr(cli_sensitivity, "memory_budget", lambda: 50_000_000)
+    monkeypatch.setattr("trackcalc.cli.limits.memory_budget", lambda: 50_000_000)
+    code, out, err = run_main("sensitivity", case_file, "--slip", "0.2", "--samples", "8192")
+    assert code == 2 and err.count("\n") == 1, err
+    need = cli_sensitivity.sobol_memory(8192, 6)
+    assert (f"--samples 8192 of 6 keys needs about {need / 1e6:.0f} MB of memory, more than "
+            "half of this machine's 100 MB: give at most --samples 1024, or fewer --keys") in err
+    assert cli_sensitivity.sobol_memory(1024, 6) <= 50_000_000 < cli_sensitivity.sobol_memory(
+        2048, 6)
+    assert "one at a time" not in out  # before any work
+
+
+def test_the_memory_estimate_lies_above_the_measured_peak():
+    """tracemalloc sees numpy's buffers: the peak of a Sobol study of 6 keys at one slip and
+    at five, against sobol_memory (an estimate that is meant to be at or above)."""
+    import tracemalloc
+    import warnings
+
+    case = default_case()
+    sobol_indices(case, "trapezoidal", 0.2, names="K", n=4)  # one-time caches out of the way
+    for model, n, slips in (("trapezoidal", 4096, [0.2]), ("uniform", 2048, [0.1, 0.2, 0.3]),
+                            ("rigid", 16, [0.2])):
+        tracemalloc.start()
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # the case's correlations: not the point here
+                sobol_indices(case, model, slips, n=n)
+            peak = tracemalloc.get_traced_memory()[1]
+        finally:
+            tracemalloc.stop()
+        need = cli_sensitivity.sobol_memory(n, 6, len(slips))
+        assert peak <= need, (model, peak, need)
+        if n > 1000:  # where the counts, not the fixed working memory, make the peak
+            assert peak > 0.5 * need, (model, peak, need)

@@ -15,23 +15,27 @@ import warnings
 import pandas as pd
 
 from ..analysis.sensitivity import (
+    BOOTSTRAP_RESAMPLES,
     SensitivityWarning,
     one_at_a_time,
+    sensitivity_inputs,
     sensitivity_table,
     sobol_indices,
 )
+from ..analysis.uncertainty import WORKING_MEMORY
 from ..core.errors import CaseFileError, TrackcalcError
 from ..core.version import __version__
 from ..iotools.atomic import OutputTransaction
 from .common import add_report_targets, check_model, load_case_arg, parse_slip, with_file
 from .console import print_warnings, say
+from .limits import MAX_SOBOL_SAMPLES, check_memory, check_seed, memory_budget
 
 try:  # the pictures of -o OUT.png/.pdf/.svg need matplotlib, an optional extra
     from .figures import save_sensitivity_plot
 except ModuleNotFoundError:  # then a picture is refused before any work (add_report_targets)
     save_sensitivity_plot = None
 
-__all__ = ["cmd_sensitivity"]
+__all__ = ["cmd_sensitivity", "sobol_memory"]
 
 _SENSITIVITY_SUFFIXES = (".csv", ".xlsx", ".png", ".pdf", ".svg")
 
@@ -56,10 +60,27 @@ def cmd_sensitivity(args, outputs: OutputTransaction) -> int:
     check_model(args.model)
     n = args.samples
     if n < 0 or n == 1 or n & (n - 1):
-        good = 2 ** max(1, round(math.log2(max(n, 2))))
+        good = min(2 ** max(1, round(math.log2(max(n, 2)))), MAX_SOBOL_SAMPLES)
         raise CaseFileError(f"--samples {n} must be 0 (no Sobol indices) or a power of 2 "
                             f"(the balance of Sobol' points), e.g. {good}")
+    if n > MAX_SOBOL_SAMPLES:
+        raise CaseFileError(f"--samples {n} is more than {MAX_SOBOL_SAMPLES} (2^16), the most "
+                            "sensitivity --samples takes: there the indices' sampling error "
+                            "is a few thousandths (their intervals show it), and more costs "
+                            "minutes and gigabytes for no visible change")
+    check_seed(args.seed)
     case = load_case_arg(args.case)
+    if n:  # the memory of the Sobol sample, from the keys it varies, before any work
+        try:
+            keys = len(sensitivity_inputs(case, args.keys))
+        except TrackcalcError as exc:
+            raise with_file(exc, args.case) from None
+        need, most = sobol_memory(n, keys), n
+        budget = memory_budget()
+        while budget and most > 2 and sobol_memory(most, keys) > budget:
+            most //= 2
+        check_memory(f"--samples {n} of {keys} key{'s' if keys > 1 else ''}", need,
+                     f"give at most --samples {most}, or fewer --keys")
     say(f"trackcalc {__version__}: sensitivity of {case.origin}")
     if not case.uncertainty:
         say("the case gives no uncertainty: every key moved by +-10 % of its value (one at a "
@@ -93,6 +114,29 @@ def cmd_sensitivity(args, outputs: OutputTransaction) -> int:
     for out in outputs.commit():
         say(f"wrote {out}")
     return 0
+
+
+def sobol_memory(n: int, keys: int, slips: int = 1) -> int:
+    """About the most memory ``sensitivity --samples n`` holds [bytes].
+
+    The bootstrap of the intervals holds its resample indices and the
+    resampled results, two numbers per resample
+    (:data:`~trackcalc.analysis.sensitivity.BOOTSTRAP_RESAMPLES`) and base
+    sample; the solve holds every column of the sweep (about 30) for the
+    ``n (keys + 2)`` sets at each slip, and their values; and the solvers
+    work in :data:`~trackcalc.analysis.uncertainty.WORKING_MEMORY`.  Measured
+    peaks lie below it, at about 0.9 of it at one slip
+    (``tests/cli/test_cli_sensitivity.py``).
+
+    Examples
+    --------
+    >>> from trackcalc.cli.limits import size_text
+    >>> size_text(sobol_memory(1024, 6)), size_text(sobol_memory(2 ** 16, 6))
+    ('36 MB', '1.3 GB')
+    """
+    sets = int(n) * (int(keys) + 2)
+    return (int(n) * 2 * 8 * BOOTSTRAP_RESAMPLES + WORKING_MEMORY
+            + sets * (int(slips) * 30 * 8 + 3 * 8 * int(keys)))
 
 
 def _write_sensitivity_xlsx(path, table, oat, indices):
