@@ -40,3 +40,15 @@ def test_sizes_and_limits_for_people():
         "512 B", "2.5 kB", "1.2 GB", "10 GB", "3.7 EB"]
     assert [round_down(n) for n in (0, 99, 100, 718890, 1_000_000, 123_456_789)] == [
         0, 99, 100, 710000, 1_000_000, 120_000_000]
+
+
+def test_the_limits_stated_in_the_help_are_the_code_s():
+    from trackcalc.cli import build_parser
+
+    sub = build_parser()._subparsers._group_actions[0].choices
+    run = {a.dest: a.help for a in sub["run"]._actions}
+    sensitivity = {a.dest: a.help for a in sub["sensitivity"]._actions}
+    assert f"({limits.MIN_SAMPLES} to {limits.MAX_SAMPLES:,}, within half the memory)" \
+        in run["samples"]
+    assert f"a power of 2 up to {limits.MAX_SOBOL_SAMPLES}" in sensitivity["samples"]
+    assert ">= 0" in run["seed"] and ">= 0" in sensitivity["seed"]

@@ -42,7 +42,7 @@ def test_to_a_log_an_estimate_plain_lines_at_most_every_10_s_and_the_times():
     feed(p, clock, CALLS)
     p.close()
     assert out.getvalue().splitlines() == [
-        "uniform: 2000 samples in 0.4 s (200 µs a sample)",
+        "uniform: 2000 samples in 0.40 s (200 µs a sample)",
         "about 2 min 30 s for 2000 samples of flexible (from the first 20 in 1.5 s)",
         "flexible: 200/2000 samples (10 %), 12 s, about 1 min 48 s left",
         "flexible: 2000 samples in 2 min 30 s (75 ms a sample)",
@@ -86,10 +86,11 @@ def test_a_quick_model_gets_only_its_time():
     clock, out = Clock(), Terminal()
     p = SampleProgress(stream=out, clock=clock)
     feed(p, clock, CALLS[:3])
-    assert out.getvalue() == "uniform: 2000 samples in 0.4 s (200 µs a sample)\n"
+    assert out.getvalue() == "uniform: 2000 samples in 0.40 s (200 µs a sample)\n"
 
 
 def test_durations():
-    assert [duration_text(s) for s in (0.0, 0.04, 9.94, 10.0, 99.4, 100.0, 3599.4, 3600, 7322)] \
-        == ["0.0 s", "0.0 s", "9.9 s", "10 s", "99 s", "1 min 40 s", "59 min 59 s",
-            "1 h 00 min", "2 h 02 min"]
+    assert [duration_text(s) for s in (-1.0, 0.0, 0.042, 0.994, 1.0, 9.94, 10.0, 99.4, 100.0,
+                                       3599.4, 3600, 7322)] \
+        == ["0.00 s", "0.00 s", "0.04 s", "0.99 s", "1.0 s", "9.9 s", "10 s", "99 s",
+            "1 min 40 s", "59 min 59 s", "1 h 00 min", "2 h 02 min"]

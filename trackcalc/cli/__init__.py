@@ -25,7 +25,10 @@ and the dispatcher:
   (``app``);
 - :mod:`.figures` (the pictures of ``-o OUT.png``), :mod:`.common` (what
   several sub-commands share: ``--model``, the case argument, the ``-o``
-  targets), :mod:`.console` (printing that survives a closed pipe).
+  targets), :mod:`.console` (printing that survives a closed pipe),
+  :mod:`.limits` (the counts a command accepts), :mod:`.executors` and
+  :mod:`.progress` (where ``run --samples`` solves, and what it says while
+  it does).
 
 The files a command writes go through one
 :class:`~trackcalc.iotools.atomic.OutputTransaction`: every error the user
@@ -174,9 +177,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--keys", help="comma-separated case keys, e.g. soil.K,soil.c_a (default: "
                    "the case's uncertain keys, or the soil's c_a, delta, K, n, k_c, k_phi)")
     p.add_argument("--samples", type=int, default=1024,
-                   help="Sobol base sample, a power of 2 (default 1024; the model is solved "
-                        "samples x (keys + 2) times); 0: one at a time only")
-    p.add_argument("--seed", type=int, default=0, help="seed of the Sobol sample (default 0)")
+                   help="Sobol base sample, a power of 2 up to 65536 (default 1024; the model "
+                        "is solved samples x (keys + 2) times); 0: one at a time only")
+    p.add_argument("--seed", type=int, default=0,
+                   help="seed of the Sobol sample, >= 0 (default 0)")
     p.add_argument("-o", "--output", action="append", metavar="OUT",
                    help="write OUT.csv (one row per key: swings and indices), OUT.xlsx (the "
                         "same and the notes) or OUT.png/.pdf/.svg (tornado chart and Sobol "

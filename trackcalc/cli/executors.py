@@ -119,9 +119,11 @@ def check_executor_options(args) -> None:
     if processes is not None and scheduler:
         raise CaseFileError("--processes and --scheduler: give one of them")
     if processes is not None and not 1 <= processes <= MAX_PROCESSES:
+        why = ("a pool is no larger than the CPUs anyway: this run may use "
+               f"{available_cpus()}" if processes > MAX_PROCESSES
+               else "at least one process solves the samples")
         raise CaseFileError(f"--processes {processes} is outside the valid range [1, "
-                            f"{MAX_PROCESSES}] (the pool is bounded by the CPUs anyway: this "
-                            f"machine gives {available_cpus()})")
+                            f"{MAX_PROCESSES}] ({why})")
     if timeout is not None:
         if not scheduler:
             raise CaseFileError("--connect-timeout is the wait for --scheduler: give "

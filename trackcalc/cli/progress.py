@@ -29,14 +29,16 @@ __all__ = ["SampleProgress", "duration_text"]
 
 
 def duration_text(seconds: float) -> str:
-    """A duration as a person reads it: ``0.4 s``, ``12 s``, ``2 min 31 s``, ``1 h 05 min``.
+    """A duration as a person reads it: ``0.42 s``, ``12 s``, ``2 min 31 s``, ``1 h 05 min``.
 
     Examples
     --------
-    >>> [duration_text(s) for s in (0.42, 12.3, 151, 3900)]
-    ['0.4 s', '12 s', '2 min 31 s', '1 h 05 min']
+    >>> [duration_text(s) for s in (0.042, 4.2, 12.3, 151, 3900)]
+    ['0.04 s', '4.2 s', '12 s', '2 min 31 s', '1 h 05 min']
     """
     s = max(0.0, float(seconds))
+    if s < 1:
+        return f"{s:.2f} s"
     if s < 10:
         return f"{s:.1f} s"
     if s < 100:

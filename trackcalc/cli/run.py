@@ -6,7 +6,9 @@ or a workbook trackcalc wrote), prints the table in kN and % and writes it
 to ``-o`` files: a CSV of the table or the calculation workbook.  With
 ``--samples N`` it adds the Monte Carlo bands of the case's uncertain values
 (printed, the CSV of the bands, a Bands sheet in the workbook), solved in a
-local pool (``--processes``) or on a dask cluster (``--scheduler``).
+local pool (``--processes``) or on a dask cluster (``--scheduler``), with an
+estimate, progress and each model's time on stderr; its options are checked
+before any work.
 """
 
 from __future__ import annotations
