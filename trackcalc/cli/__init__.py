@@ -26,7 +26,10 @@ and the dispatcher:
   (``soils``), :mod:`.app` (``app``);
 - :mod:`.figures` (the pictures of ``-o OUT.png``), :mod:`.common` (what
   several sub-commands share: ``--model``, the case argument, the ``-o``
-  targets), :mod:`.console` (printing that survives a closed pipe).
+  targets), :mod:`.console` (printing that survives a closed pipe),
+  :mod:`.limits` (the counts a command accepts), :mod:`.executors` and
+  :mod:`.progress` (where ``run --samples`` solves, and what it says while
+  it does).
 
 The files a command writes go through one
 :class:`~trackcalc.iotools.atomic.OutputTransaction`: every error the user
@@ -102,16 +105,21 @@ def build_parser() -> argparse.ArgumentParser:
                    help="write the results to OUT.csv (table) or OUT.xlsx (calculation "
                         "workbook); may be repeated")
     p.add_argument("--samples", type=int, metavar="N",
-                   help="Monte Carlo: N samples of the case's uncertain values "
-                        "({ value, sd } in the case file); prints the bands, -o bands.csv "
-                        "writes them, -o book.xlsx adds a Bands sheet")
+                   help="Monte Carlo: N samples (2 to 1,000,000, within half the memory) of "
+                        "the case's uncertain values ({ value, sd } in the case file); "
+                        "prints the bands, -o bands.csv writes them, -o book.xlsx adds a "
+                        "Bands sheet; progress and times on stderr")
     p.add_argument("--seed", type=int, default=0,
-                   help="seed of the samples (default 0): the same seed, the same bands")
+                   help="seed of the samples, >= 0 (default 0): the same seed, the same bands")
     p.add_argument("--processes", type=int, metavar="N",
-                   help="solve the samples in a local pool of N processes")
+                   help="solve the samples in a local pool of up to N processes (1 to 256; "
+                        "no more than the CPUs and the work can use)")
     p.add_argument("--scheduler", metavar="ADDRESS",
-                   help="solve the samples on a dask.distributed cluster, e.g. "
-                        "tcp://127.0.0.1:8786 (pip install 'trackcalc[cluster]')")
+                   help="solve the samples on a dask.distributed cluster, tcp://HOST:PORT, "
+                        "e.g. tcp://127.0.0.1:8786 (pip install 'trackcalc[cluster]')")
+    p.add_argument("--connect-timeout", type=float, metavar="SECONDS",
+                   help="how long --scheduler waits for the scheduler to answer (default 10, "
+                        "at most 300)")
     p = sub.add_parser("init", help="write the default case as a commented TOML file")
     p.add_argument("path", help="where to write the case file")
     p.add_argument("--force", action="store_true", help="overwrite an existing file")
@@ -175,9 +183,10 @@ def build_parser() -> argparse.ArgumentParser:
                    "the case's uncertain keys, or the soil's c_a, delta, K, n, k_c, k_phi and "
                    "the drive's pretension, drive_friction, wrap_angle at +-10 %%)")
     p.add_argument("--samples", type=int, default=1024,
-                   help="Sobol base sample, a power of 2 (default 1024; the model is solved "
-                        "samples x (keys + 2) times); 0: one at a time only")
-    p.add_argument("--seed", type=int, default=0, help="seed of the Sobol sample (default 0)")
+                   help="Sobol base sample, a power of 2 up to 65536 (default 1024; the model "
+                        "is solved samples x (keys + 2) times); 0: one at a time only")
+    p.add_argument("--seed", type=int, default=0,
+                   help="seed of the Sobol sample, >= 0 (default 0)")
     p.add_argument("-o", "--output", action="append", metavar="OUT",
                    help="write OUT.csv (one row per key: swings and indices, display "
                         "units), OUT.xlsx (the same as a printable sheet with the notes and "

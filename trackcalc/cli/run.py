@@ -6,7 +6,9 @@ or a workbook trackcalc wrote), prints the table in kN and % and writes it
 to ``-o`` files: a CSV of the table or the calculation workbook.  With
 ``--samples N`` it adds the Monte Carlo bands of the case's uncertain values
 (printed, the CSV of the bands, a Bands sheet in the workbook), solved in a
-local pool (``--processes``) or on a dask cluster (``--scheduler``).
+local pool (``--processes``) or on a dask cluster (``--scheduler``), with an
+estimate, progress and each model's time on stderr; its options are checked
+before any work.
 
 A model that fails (at every slip or at some) does not stop the others
 (:func:`~trackcalc.models.outcome.sweep_models`): the table and the ``-o``
@@ -17,14 +19,13 @@ slip).
 
 from __future__ import annotations
 
-import concurrent.futures
 import sys
 import time
 import warnings
 from dataclasses import replace
 from pathlib import Path
 
-from ..analysis.uncertainty import delta_method, monte_carlo
+from ..analysis.uncertainty import delta_method, monte_carlo, monte_carlo_memory
 from ..core.errors import CaseFileError, PlausibilityWarning, TrackcalcError
 from ..core.version import __version__
 from ..iotools.atomic import OutputTransaction
@@ -38,6 +39,16 @@ from ..reports.bandsheet import bands_csv_text
 from ..reports.tables import format_bands, format_table
 from .common import EXIT_SOME_FAILED, parse_models, parse_slip_range
 from .console import is_terminal, print_warnings, say
+from .executors import check_executor_options, connect_timeout, open_executor, probe_scheduler
+from .limits import (
+    MAX_SAMPLES,
+    MIN_SAMPLES,
+    check_memory,
+    check_seed,
+    memory_budget,
+    round_down,
+)
+from .progress import SampleProgress, duration_text
 
 __all__ = ["cmd_run", "TERMINAL_ROWS"]
 
@@ -66,6 +77,7 @@ def cmd_run(args, outputs: OutputTransaction) -> int:
         start, stop, num = run.slip_start, run.slip_stop, run.slip_num
     label = "--slip " if args.slip else "[run] slip."
     case = replace(case, run=make_run(models, start, stop, num, label=label))
+    _check_samples(args, case, models)  # before any work, as the -o files: a refusal costs nothing
     where = f"{args.case}: " if args.case else ""
     try:
         outcome = sweep_models(case, models, case.run.slip, sinkage=args.sinkage)
@@ -134,60 +146,56 @@ def _write_outputs(args, outputs: OutputTransaction, case, models, node_slip, ou
             outputs.write(out, lambda tmp: df.to_csv(tmp, index=False, float_format="%.10g"))
 
 
-class _Progress:
-    """``samples 1200/4000 (30 %)`` on stderr, redrawn in place: only on a terminal, and
-    only once a run has taken a couple of seconds (a short run prints nothing)."""
+def _check_samples(args, case, models) -> None:
+    """The options of ``--samples`` checked before any work, as the ``-o`` files are.
 
-    def __init__(self, what: str, after_s: float = 2.0):
-        self.what, self.after_s, self.start = what, after_s, time.perf_counter()
-        self.shown = False
-        self.live = is_terminal(sys.stderr)
-
-    def __call__(self, done: int, total: int) -> None:
-        elapsed = time.perf_counter() - self.start
-        if not self.live or (elapsed < self.after_s and not self.shown):
-            return
-        self.shown = True
-        sys.stderr.write(f"\r{self.what} {done}/{total} ({100 * done / total:.0f} %), "
-                         f"{elapsed:.0f} s")
-        sys.stderr.flush()
-
-    def close(self) -> None:
-        if self.shown:
-            sys.stderr.write("\n")
-            sys.stderr.flush()
-
-
-def _executor(args):
-    """The executor of ``--processes N`` or ``--scheduler ADDRESS``, and what closes it."""
-    if args.processes is not None and args.scheduler:
-        raise CaseFileError("--processes and --scheduler: give one of them")
-    if args.processes is not None:
-        if args.processes < 1:
-            raise CaseFileError(f"--processes {args.processes} must be a whole number >= 1")
-        ex = concurrent.futures.ProcessPoolExecutor(max_workers=args.processes)
-        return ex, ex.shutdown
-    if args.scheduler:
-        try:  # an optional extra, and a second to import: only when asked for
-            from distributed import Client
-        except ModuleNotFoundError:
-            raise CaseFileError("--scheduler needs dask.distributed: pip install "
-                                "'trackcalc[cluster]'") from None
-        try:
-            client = Client(args.scheduler, timeout="10s")
-        except (OSError, TimeoutError) as exc:
-            raise CaseFileError(f"--scheduler {args.scheduler}: cannot connect ({exc})") \
-                from None
-        return client.get_executor(), client.close
-    return None, lambda: None
+    The count (:data:`~trackcalc.cli.limits.MIN_SAMPLES` to
+    :data:`~trackcalc.cli.limits.MAX_SAMPLES`, and within the memory budget by
+    :func:`~trackcalc.analysis.uncertainty.monte_carlo_memory`), the seed, the
+    pool or cluster options (:func:`~trackcalc.cli.executors.check_executor_options`)
+    and that the case gives an uncertainty at all; last, that the ``--scheduler``
+    answers (:func:`~trackcalc.cli.executors.probe_scheduler`, within its
+    connect timeout).  A refusal costs nothing; :func:`_run_samples` counts on
+    these checks having been made.
+    """
+    n = args.samples
+    if n is None:
+        return
+    if n < MIN_SAMPLES:
+        why = ("one sample has no spread (its sd would be NaN)" if n == 1
+               else "it is the number of samples")
+        raise CaseFileError(f"--samples {n} must be a whole number >= {MIN_SAMPLES}: {why}; "
+                            "e.g. --samples 1000")
+    if n > MAX_SAMPLES:
+        raise CaseFileError(f"--samples {n} is more than {MAX_SAMPLES:,}, the most run "
+                            "--samples takes: there the Monte Carlo error of a band's sd is "
+                            "0.07 % of it, and more samples change nothing a table shows")
+    check_seed(args.seed)
+    check_executor_options(args)
+    if not case.uncertainty:
+        raise CaseFileError(f"--samples {n}: {args.case or 'the built-in case'} gives no "
+                            "uncertainty: write a value as { value = ..., sd = ... } in the "
+                            "case file (docs/case-file.md)")
+    slips, keys = case.run.slip.size, len(case.uncertainty.names)
+    need = monte_carlo_memory(n, len(models), slips, keys)
+    budget, fixed = memory_budget(), monte_carlo_memory(0, len(models), slips, keys)
+    most = max(0, budget - fixed) * n // (need - fixed) if budget else n  # linear in n
+    check_memory(f"--samples {n} of {len(models)} model{'s' if len(models) > 1 else ''} "
+                 f"at {slips} slip{'s' if slips > 1 else ''}", need,
+                 f"give at most {round_down(most)} samples, or fewer models or slips")
+    if args.scheduler:  # last: it may take up to --connect-timeout
+        probe_scheduler(args.scheduler, connect_timeout(args))
 
 
 def _run_samples(args, case, models):
-    """The Monte Carlo bands of ``run --samples``: printed, returned for the -o files."""
-    if args.samples < 1:
-        raise CaseFileError(f"--samples {args.samples} must be a whole number >= 1")
-    executor, close = _executor(args)
-    progress = _Progress("samples")
+    """The Monte Carlo bands of ``run --samples``: printed, returned for the -o files.
+
+    Progress, an estimate before a long model and each model's time go to
+    stderr (:class:`~trackcalc.cli.progress.SampleProgress`); the bands to stdout.
+    """
+    executor, close = open_executor(args, models, args.samples)
+    progress = SampleProgress()
+    start = time.perf_counter()
     try:
         bands = monte_carlo(case, models, n=args.samples, seed=args.seed, slip=case.run.slip,
                             executor=executor, progress=progress)
@@ -195,6 +203,9 @@ def _run_samples(args, case, models):
     finally:
         progress.close()
         close()
+    if len(models) > 1:
+        say(f"{len(models)} models, {args.samples} samples each, and the first-order sd: "
+            f"{duration_text(time.perf_counter() - start)}", file=sys.stderr)
     say()
     say(format_bands(bands, first_order))
     return bands
