@@ -10,8 +10,8 @@ import openpyxl
 import pandas as pd
 import pytest
 
-from trackcalc import default_case
-from trackcalc.analysis.sensitivity import one_at_a_time, sobol_indices
+from trackcalc import default_case, load_case
+from trackcalc.analysis.sensitivity import one_at_a_time, sensitivity_inputs, sobol_indices
 from trackcalc.cli import main
 from trackcalc.cli import sensitivity as cli_sensitivity
 from trackcalc.iotools.casefile import default_case_text
@@ -225,11 +225,15 @@ def test_a_sobol_sample_beyond_the_memory_is_refused_before_any_work(case_file, 
     monkeypatch.setattr("trackcalc.cli.limits.memory_budget", lambda: 50_000_000)
     code, out, err = run_main("sensitivity", case_file, "--slip", "0.2", "--samples", "8192")
     assert code == 2 and err.count("\n") == 1, err
-    need = cli_sensitivity.sobol_memory(8192, 6)
-    assert (f"--samples 8192 of 6 keys needs about {need / 1e6:.0f} MB of memory, more than "
-            "half of this machine's 100 MB: give at most --samples 1024, or fewer --keys") in err
-    assert cli_sensitivity.sobol_memory(1024, 6) <= 50_000_000 < cli_sensitivity.sobol_memory(
-        2048, 6)
+    # a case without uncertainty varies the soil's six keys and the drive's three
+    keys = len(sensitivity_inputs(load_case(case_file), None))
+    assert keys == 9
+    need = cli_sensitivity.sobol_memory(8192, keys)
+    assert (f"--samples 8192 of {keys} keys needs about {need / 1e6:.0f} MB of memory, more "
+            "than half of this machine's 100 MB: give at most --samples 1024, or fewer --keys"
+            ) in err
+    assert cli_sensitivity.sobol_memory(1024, keys) <= 50_000_000 < \
+        cli_sensitivity.sobol_memory(2048, keys)
     assert "one at a time" not in out  # before any work
 
 

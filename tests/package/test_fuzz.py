@@ -70,21 +70,12 @@ SEED = 20261216
 #: Findings of this fuzzer that belong to other items of issue 17, fixed on other
 #: branches: (group, a pattern of the case's name, whose item) -- counted apart here,
 #: never as this branch's failures.  Remove an entry once its branch is merged.
-EXPECTED = [
-    ("app", r"^\w+ /logout$", "the app helper: /logout answers 500 (or 403) with a traceback"),
-    ("app", r"^GET /%00", "the app helper: /%00 answers 500 with a traceback"),
-    ("app", r"^GET /%ff%fe$", "the app helper: a path that is not UTF-8 logs a traceback"),
-    ("app", r"^GET /voila/templates/x$", "the app helper: /voila/templates/x answers 500"),
-    ("app uploads", r"^upload \d+: 'nul\\x00\.toml'",
-     "the app helper: an uploaded name with a NUL byte is a ValueError"),
-    ("app uploads", r"^upload \d+: 'x{300}",
-     "the app helper: an uploaded name too long for the file system is an OSError"),
-    ("options", r"^(run|compare) .*--model ( |$)",
-     "the runs and models helpers: --model '' is taken as no --model (cli/run.py, "
-     "cli/traction.py test `if args.model`)"),
-    ("options", r"--seed -1 .*--samples|--samples .*--seed -1",
-     "the runs helper: --seed -1 with --samples is a traceback"),
-]
+EXPECTED: list[tuple[str, str, str]] = []
+
+#: What ``run --samples`` says on stderr by design (cli/progress.py): an estimate, the
+#: progress and each model's time
+PROGRESS_LINE = re.compile(r"^(\w+: \d+(/\d+)? samples|about .* samples of \w+ \(from"
+                           r"|\d+ models?, \d+ samples each)")
 
 
 TALLY = Tally(EXPECTED)
@@ -227,7 +218,8 @@ def _cli_wrong(code, captured, outputs, folder, stem=None, bad_value=None, empty
         others = lines[:-1]
     else:
         others = lines
-    stray = [ln for ln in others if not ln.startswith("trackcalc: warning: ")]
+    stray = [ln for ln in others if not ln.startswith("trackcalc: warning: ")
+             and not PROGRESS_LINE.match(ln)]
     if stray:
         return f"stderr holds more than warnings and one error: {stray[:3]}"
     if code == 2:
@@ -255,10 +247,8 @@ def _cli_wrong(code, captured, outputs, folder, stem=None, bad_value=None, empty
 
 #: The option values of each sub-command: (option, [(value, must be refused), ...]).
 #: None as a value: the flag alone; None as "must be refused": either way.  Left out:
-#: values that would exhaust the machine on a branch without the bounds of another item
-#: (--samples 2^40, --processes 10^6, sensitivity --samples 2^20), and --scheduler, whose
-#: addresses need dask.distributed in this process (its bad addresses are the runs
-#: helper's item).
+#: --scheduler, whose addresses need dask.distributed in this process (its bad addresses
+#: are tested in tests/cli/test_executors.py).
 RUN_OPTIONS = [
     ("--model", [("uniform", False), ("uniform,trapezoidal", False), ("rigid", False),
                  ("flexible", False), ("", True), ("foo", True), ("UNIFORM", True),
@@ -271,10 +261,12 @@ RUN_OPTIONS = [
     ("--sinkage", [("equilibrium", False), ("chapter", False), ("x", True)]),
     ("-o", [("out/r.csv", False), ("out/r.xlsx", False), ("out/r.txt", True), ("out", True),
             ("nodir/r.csv", True), ("out/r.CSV", False)]),
-    ("--samples", [("0", True), ("-1", True), ("1", False), ("3", False), ("x", True)]),
+    ("--samples", [("0", True), ("-1", True), ("1", True), ("3", False), ("x", True),
+                   (str(2 ** 40), True)]),
     # a seed or a pool matters only with --samples: a bad one may be ignored without
     ("--seed", [("0", False), ("1", False), ("x", True), ("1.5", True), ("-1", None)]),
-    ("--processes", [("0", None), ("-2", None), ("1", False), ("x", True)]),
+    ("--processes", [("0", None), ("-2", None), ("1", False), ("x", True),
+                     ("1000000", None)]),
 ]
 
 TRACTION_OPTIONS = [
@@ -316,7 +308,8 @@ SENSITIVITY_OPTIONS = [
     ("--result", [("drawbar_pull_N", False), ("tractive_efficiency", False), ("nope", True)]),
     ("--keys", [("soil.K", False), ("soil.K,soil.c_a", False), ("nope", True),
                 ("soil.K,soil.K", True)]),
-    ("--samples", [("0", False), ("2", False), ("4", False), ("-1", True), ("x", True)]),
+    ("--samples", [("0", False), ("2", False), ("4", False), ("-1", True), ("x", True),
+                   (str(2 ** 20), True)]),
     ("--seed", [("0", False), ("7", False)]),
     ("-o", [("out/s.csv", False), ("out/s.xlsx", False), ("out/s.txt", True)]),
 ]
@@ -868,7 +861,7 @@ def app_server(tmp_path_factory):
     pytest.importorskip("voila")
     from app_process import stop_server  # the tests folder is on sys.path
 
-    from trackcalc.ui.app import free_port
+    from trackcalc.ui.appserver import free_port
 
     port = free_port()
     proc = subprocess.Popen([sys.executable, "-m", "trackcalc.cli", "app", "--no-browser",
@@ -939,7 +932,7 @@ def test_bad_requests_to_the_app(app_server):
 def test_the_tally_counts_what_it_is_given():
     # the harness itself: a traceback, a hang, a silent wrong answer and a refusal are told
     # apart (a fuzzer that could not fail would be no test)
-    t = Tally(EXPECTED)
+    t = Tally([("app", r"^GET /logout$", "a finding of another branch")])
 
     def hang():
         time.sleep(5)
@@ -949,7 +942,7 @@ def test_the_tally_counts_what_it_is_given():
     t.run("self", "wrong", lambda: "a NaN")
     t.run("self", "refused", lambda: (_ for _ in ()).throw(trackcalc.InputError("one line")))
     t.run("self", "leak", lambda: np.log(np.zeros(1)))
-    t.run("app", "GET /logout", lambda: 1 / 0)  # one of EXPECTED
+    t.run("app", "GET /logout", lambda: 1 / 0)  # the expected one
     assert t.cases == 6
     assert t.counts == {"tracebacks": 2, "hangs": 1, "silent wrong answers": 1}, t.counts
     assert sum(t.expected.values()) == 1

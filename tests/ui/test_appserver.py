@@ -77,6 +77,7 @@ def test_kernels_to_stop_frees_places_held_by_no_page():
     ("/..", 400), ("/a/../b", 400), ("/voila/templates/../x", 400), ("/a/%2E%2e/b", 400),
     ("/a/.%2e", 400), ("/logout", 404), ("/logout/", 404), ("/voila/templates/x", 404),
     ("/voila/templates/lab/static/", 404), ("/a..b", None), ("/.hidden", None),
+    ("/%ff%fe", 400), ("/a/%C3", 400), ("/%ed%a0%80", 400), ("/%C3%A9", None),
 ])
 def test_refused_paths(path, status):
     assert refused_path(path) == status
@@ -232,6 +233,7 @@ def _request(port, method, path, timeout=120.0):
 #: Requests the fuzzer of issue 17 made answer 500 with a traceback, and their kin.
 BAD_REQUESTS = [
     ("GET", "/logout"), ("GET", "/logout/"), ("GET", "/%00"), ("GET", "/a%00b"),
+    ("GET", "/%ff%fe"),
     ("GET", "/voila/templates/../x"), ("GET", "/voila/templates/x"),
     ("GET", "/voila/static/../../etc/passwd"), ("GET", "/../../etc/passwd"),
     ("GET", "/voila/files/%2e%2e/x"), ("GET", "/voila/files/x"), ("GET", "/%0d%0aSet-Cookie:x"),

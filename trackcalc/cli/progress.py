@@ -75,6 +75,7 @@ class SampleProgress:
 
     @property
     def stream(self):
+        """Where the lines go: the stream given, else ``sys.stderr`` at the time of writing."""
         return sys.stderr if self._stream is None else self._stream
 
     def __call__(self, model: str, done: int, total: int) -> None:

@@ -70,7 +70,7 @@ def cmd_run(args, outputs: OutputTransaction) -> int:
             case = load_case(args.case) if args.case else default_case()
     print_warnings(caught, PlausibilityWarning)
     run = case.run
-    models = parse_models(args.model) if args.model else list(run.models)
+    models = parse_models(args.model) if args.model is not None else list(run.models)
     if args.slip:
         start, stop, num = parse_slip_range(args.slip)
     else:

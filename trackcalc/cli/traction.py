@@ -85,7 +85,7 @@ def cmd_compare(args, outputs: OutputTransaction) -> int:
     """``trackcalc compare``: the comparison printed and written to every ``-o``."""
     add_report_targets(args, outputs)  # before any work: a bad -o costs nothing
     case = load_case_arg(args.case)
-    models = parse_models(args.model) if args.model else list(case.run.models)
+    models = parse_models(args.model) if args.model is not None else list(case.run.models)
     say(f"trackcalc {__version__}: compare {case.origin} with {args.records}")
     rec = _read_records(args)
     with warnings.catch_warnings(record=True) as caught:

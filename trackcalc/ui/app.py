@@ -127,7 +127,8 @@ def read_case_upload(name: str, content) -> tuple[Case, float | None]:
     decides how it is read) and read by :func:`trackcalc.load_case` or, for
     a workbook, :func:`~trackcalc.iotools.workbook_reader.read_workbook`,
     which also gives the slip of its node sheets.  Messages name the
-    uploaded file, not the temporary one.
+    uploaded file, not the temporary one (by its printable characters, a
+    long name shortened in the middle).
 
     Parameters
     ----------
@@ -147,13 +148,17 @@ def read_case_upload(name: str, content) -> tuple[Case, float | None]:
     CaseFileError
         for another kind of file, or one that cannot be read.
     """
-    base = Path(name).name or "case"
+    # the name as shown in messages: printable, and no longer than a line; the file
+    # itself gets a short name of its own (a browser sends any name, NUL bytes and
+    # 300 characters among them, that no file system takes)
+    base = "".join(ch for ch in Path(str(name).replace("\\", "/")).name if ch.isprintable())
+    base = (base[:80] + "…" + base[-20:] if len(base) > 120 else base) or "case"
     suffix = Path(base).suffix.lower()
     if suffix not in (".toml", ".xlsx"):
         raise CaseFileError(f"{base}: not a case file; open a .toml case file or an .xlsx "
                             "workbook that trackcalc wrote")
     with tempfile.TemporaryDirectory(prefix="trackcalc_app_") as tmp:
-        path = Path(tmp) / base
+        path = Path(tmp) / f"upload{suffix}"
         path.write_bytes(bytes(content))
         try:
             if suffix == ".xlsx":

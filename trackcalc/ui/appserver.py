@@ -43,6 +43,7 @@ import socket
 import subprocess
 import sys
 import time
+import urllib.parse
 import webbrowser
 from pathlib import Path
 
@@ -355,7 +356,8 @@ def kernels_to_stop(kernels, max_kernels: int):
 
 
 #: Raw request paths refused before any handler sees them (400): an encoded control
-#: character, or a ``..`` segment in any mix of ``.`` and ``%2e``.
+#: character, or a ``..`` segment in any mix of ``.`` and ``%2e`` (and, in
+#: :func:`refused_path`, an encoding that is not UTF-8).
 _BAD_PATH = r"(?i)(?:.*%[01][0-9a-f].*|.*%7f.*|(?:.*/)?(?:\.|%2e){2}(?:/.*)?)"
 
 #: Paths answered 404: there is no login to leave, and a template file is always
@@ -366,13 +368,22 @@ _NOT_FOUND_PATHS = (r"/logout/?", r"/voila/templates/(?![^/]+/static/[^/]).*")
 def refused_path(path: str) -> int | None:
     """The status a raw request path is refused with (400, 404), or None if it passes.
 
+    A path whose percent-encoding is not UTF-8 (``/%ff%fe``) is refused here:
+    tornado refuses it too, but its error page then fails in jupyter_server
+    and logs a traceback.
+
     Examples
     --------
     >>> [refused_path(p) for p in ("/", "/%00", "/a/../b", "/a/%2E%2e", "/logout",
-    ...                            "/voila/templates/x", "/voila/static/main.js")]
-    [None, 400, 400, 400, 404, 404, None]
+    ...                            "/voila/templates/x", "/voila/static/main.js", "/%ff%fe",
+    ...                            "/%C3%A9")]
+    [None, 400, 400, 400, 404, 404, None, 400, None]
     """
     if re.fullmatch(_BAD_PATH, path) or any(ch < " " or ch == "\x7f" for ch in path):
+        return 400
+    try:
+        urllib.parse.unquote_to_bytes(path).decode("utf-8")
+    except UnicodeDecodeError:
         return 400
     if any(re.fullmatch(p, path) for p in _NOT_FOUND_PATHS):
         return 404
@@ -427,12 +438,19 @@ def serve(argv=None) -> None:
     import asyncio
 
     import jupyter_server
+    import tornado.routing
     import tornado.web
     from jupyter_server.services.kernels.kernelmanager import AsyncMappingKernelManager
     from traitlets import Int
     from traitlets.config import Config
     from voila.app import Voila
     from voila.tornado.handler import TornadoVoilaHandler
+
+    class RefusedPaths(tornado.routing.Matcher):
+        """Every raw path :func:`refused_path` refuses (one rule, before Voilà's)."""
+
+        def match(self, request):
+            return {} if refused_path(request.path) else None
 
     class Refused(tornado.web.RequestHandler):
         """A plain 400 or 404 page: tornado's own, which needs no template."""
@@ -534,7 +552,7 @@ def serve(argv=None) -> None:
         def init_handlers(self):  # first match wins: the guards go first
             handlers = [(rule[0], PageHandler, *rule[2:]) if rule[1] is TornadoVoilaHandler
                         else rule for rule in super().init_handlers()]
-            return [*((p, Refused) for p in (_BAD_PATH, *_NOT_FOUND_PATHS)), *handlers]
+            return [tornado.routing.Rule(RefusedPaths(), Refused), *handlers]
 
     config = Config()
     config.VoilaConfiguration.multi_kernel_manager_class = AppKernelManager

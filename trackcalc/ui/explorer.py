@@ -177,7 +177,7 @@ class Explorer:
         """Run now an update the browser asked for that is still waiting.
 
         Changes from the browser are gathered for :data:`COALESCE_S`; an export
-        (or anything else that reads :attr:`case`) calls this first, so that it
+        (or anything else that reads the explorer's case) calls this first, so that it
         sees the controls' last values.
         """
         if self._handle is not None:
