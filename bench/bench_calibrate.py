@@ -39,6 +39,7 @@ from trackcalc.analysis.synthetic import synthetic_traction
 from trackcalc.fitting import FitWarning
 from trackcalc.iotools.casefile import default_case_text
 from trackcalc.iotools.traction import read_traction_records
+from trackcalc.reports import fieldbook
 
 TRUTH = {"soil__K": "40 mm", "soil__c_a": "3.0 kPa", "track__internal_loss": 0.05}
 FREE = "K,c_a,internal_loss"
@@ -82,6 +83,11 @@ def main(argv=None) -> int:
                 warnings.simplefilter("ignore", FitWarning)
                 fit = calibrate_traction(trackcalc.default_case(), rec, model, FREE)
             t_fit = time.perf_counter() - t0
+            t0 = time.perf_counter()
+            fieldbook.write_comparison_workbook(Path(tmp) / "fieldbook.xlsx", fit.calibrated)
+            t_book = time.perf_counter() - t0
+            print(f"{model}: the comparison workbook of {args.points} points written in "
+                  f"{t_book:.2f} s")
             est = ", ".join(f"{k} = {v:.5g}" for k, v in fit.estimates().items())
             print(f"{model}: calibrate_traction {t_fit:.2f} s ({est}; {fit.notes[0]})")
             t0 = time.perf_counter()

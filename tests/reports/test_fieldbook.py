@@ -11,7 +11,6 @@ from __future__ import annotations
 import dataclasses
 import math
 import re
-import time
 import tomllib
 import warnings
 from types import SimpleNamespace
@@ -256,12 +255,10 @@ def _large_records(n, seed=1):
                            test=np.array(["big"] * n), line=np.arange(2, n + 2), weight=None)
 
 
-def test_35000_points_write_in_reasonable_time_and_charts_are_thinned(tmp_path):
+def test_35000_points_are_all_written_and_charts_are_thinned(tmp_path):
+    # how long it takes is bench/bench_calibrate.py's measure, not a test's
     cmp = compare_traction(trackcalc.default_case(), _large_records(35_000), "uniform")
-    t0 = time.perf_counter()
     path = fieldbook.write_comparison_workbook(tmp_path / "big.xlsx", cmp)
-    elapsed = time.perf_counter() - t0
-    assert elapsed < 90, elapsed  # about 6 s on an idle machine; generous for a loaded CI
     wb = xh.load_formulas(path)
     assert wb["Records"].max_row == 3 + 70_000
     k = math.ceil(35_000 / fieldbook.CHART_POINTS)
