@@ -523,3 +523,60 @@ def test_contractions_equal_the_node_by_node_sums():
             a, b = np.broadcast_arrays(a, b)
             assert a.shape == np.shape(fast.thrust) or a.shape == b.shape
             np.testing.assert_allclose(a, b, rtol=32 * EPS, atol=32 * EPS * np.max(np.abs(b)))
+
+
+# --------------------------------------------------------------------------- multi-peak (issue 18)
+
+from trackcalc.equations.contact import multipeak_thrust as tc_multipeak_thrust  # noqa: E402
+from trackcalc.equations.contact import uniform_thrust as tc_uniform_thrust  # noqa: E402
+from trackcalc.equations.pressure import multipeak_pressure  # noqa: E402
+
+
+@pytest.mark.parametrize("N", [1, 2, 3, 5])
+@pytest.mark.parametrize("slip", [0.001, 0.02, 0.1, 0.3, 0.6])
+def test_multipeak_thrust_against_quadrature(N, slip):
+    # independent: eq. 4.9 with eq. 4.2 under p = pbar [1 + cos(2 N pi x / L)], by scipy's
+    # adaptive quadrature (1e-13 relative asked; the closed form is exact)
+    W, L, b, ca, d, K = 12e3, 1.5, 0.4, 2.69e3, 29.9, 0.025
+    pbar, tan_d = W / (b * L), math.tan(math.radians(d))
+
+    def tau(x):
+        p = pbar * (1 + math.cos(2 * N * math.pi * x / L))
+        return b * (ca + p * tan_d) * -math.expm1(-slip * x / K)
+
+    ref = quad(tau, 0.0, L, limit=400, epsabs=0, epsrel=1e-13,
+               points=[k * L / (2 * N) for k in range(1, 2 * N)])[0]
+    got = float(tc_multipeak_thrust(slip, W, L, b, ca, d, K, N))
+    assert got == pytest.approx(ref, rel=1e-11)
+    # and the 50-digit closed form of tests/closed_forms.py, typed apart: to round-off
+    assert got == pytest.approx(multipeak_thrust(L, K, slip, W, ca, tan_d, b, N), rel=1e-13)
+
+
+def test_multipeak_thrust_is_below_the_uniform_and_tends_to_it():
+    slips = np.linspace(0.0, 0.6, 31)[1:]
+    args = (12e3, 1.5, 0.4, 2.69e3, 29.9, 0.025)
+    uniform = tc_uniform_thrust(slips, *args)
+    gaps = [uniform - tc_multipeak_thrust(slips, *args, N) for N in (1, 2, 4, 8, 16, 64)]
+    assert all(np.all(g > 0) for g in gaps)  # peaks at both ends: load where j is small
+    assert all(np.all(a > b) for a, b in zip(gaps, gaps[1:], strict=False))  # falls with N
+    assert np.max(gaps[-1] / uniform) < 2e-3  # and tends to the uniform thrust
+
+
+def test_multipeak_thrust_is_zero_at_zero_slip_and_needs_whole_spacings():
+    assert float(tc_multipeak_thrust(0.0, 12e3, 1.5, 0.4, 2.69e3, 29.9, 0.025, 2)) == 0.0
+    with pytest.raises(InputError, match="whole number"):
+        tc_multipeak_thrust(0.1, 12e3, 1.5, 0.4, 2.69e3, 29.9, 0.025, 1.5)
+    with pytest.raises(InputError, match="spacings"):
+        tc_multipeak_thrust(0.1, 12e3, 1.5, 0.4, 2.69e3, 29.9, 0.025, 0)
+
+
+@pytest.mark.parametrize("N", [1, 2, 7])
+def test_multipeak_pressure_carries_the_load_and_peaks_under_the_wheels(N):
+    L, pbar = 1.5, 20e3
+    mean = quad(lambda x: float(multipeak_pressure(x, pbar, L, N)), 0.0, L, limit=200,
+                epsabs=0, epsrel=1e-13)[0] / L
+    assert mean == pytest.approx(pbar, rel=1e-12)
+    wheels = np.arange(N + 1) * L / N
+    np.testing.assert_allclose(multipeak_pressure(wheels, pbar, L, N), 2 * pbar, rtol=1e-14)
+    np.testing.assert_allclose(multipeak_pressure(wheels[:-1] + L / (2 * N), pbar, L, N), 0.0,
+                               atol=1e-10 * pbar)

@@ -56,7 +56,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..core.errors import check_range
+from ..core.errors import InputError, check_range
 
 __all__ = [
     "shear_displacement",
@@ -64,6 +64,7 @@ __all__ = [
     "integrate_contact_stresses",
     "stress_components",
     "uniform_thrust",
+    "multipeak_thrust",
 ]
 
 def shear_displacement(arc_length, horizontal_distance, slip):
@@ -416,3 +417,79 @@ def uniform_thrust(slip, load, contact_length, width, c_a, delta, K):
     with np.errstate(divide="ignore", invalid="ignore"):
         factor = np.where(x < 0.05, series, 1.0 + np.expm1(-x) / x)
     return (b * L * c_a + W * tan_d) * factor
+
+
+def multipeak_thrust(slip, load, contact_length, width, c_a, delta, K, spacings):
+    r"""Thrust of a flat track under Wong's multi-peak pressure, in closed form.
+
+    Parameters
+    ----------
+    slip : array_like
+        slip i, in [0, 1] [-]
+    load : array_like
+        vertical load W_t on the track, >= 0 [N]
+    contact_length : float
+        contact length L, > 0 [m]
+    width : float
+        track width b, > 0 [m]
+    c_a : float
+        soil–rubber adhesion [Pa]
+    delta : float
+        soil–rubber friction angle, in [0, 90) [deg]
+    K : float
+        frictional deformation modulus, > 0 [m]
+    spacings : array_like
+        N, the number of road-wheel spacings (road wheels − 1), a whole
+        number >= 1 [-]
+
+    Returns
+    -------
+    F : ndarray
+        soil thrust of the track [N]
+
+    Raises
+    ------
+    InputError
+        for a value outside its range.
+
+    Notes
+    -----
+    Under :func:`trackcalc.equations.pressure.multipeak_pressure`,
+    :math:`p = \bar p\,[1 + \cos(2N\pi x/L)]` with :math:`\bar p = W_t/(bL)`,
+    the thrust of eq. 4.9 with eq. 4.2 is, with :math:`\lambda = iL/K`,
+
+    .. math::
+
+        F = (bLc_a + W_t\tan\delta)\left[1 - \frac{1 - e^{-\lambda}}{\lambda}\right]
+            - W_t\tan\delta\,\frac{\lambda\,(1 - e^{-\lambda})}{\lambda^2 + 4N^2\pi^2}
+
+    The first term is the uniform pressure's (:func:`uniform_thrust`); the
+    cosine adds nothing to the friction limit over whole periods, and its
+    product with :math:`e^{-ix/K}` integrates to
+    :math:`\mathrm{Re}\,\frac{1 - e^{-\lambda}}{a - \mathrm{i}k} =
+    \frac{a(1 - e^{-\lambda})}{a^2 + k^2}`, :math:`a = i/K`,
+    :math:`k = 2N\pi/L` (docs/model.md, section on the multi-peak track).
+    The peaks at both ends put load where the shear displacement is small
+    (the front): the thrust is below the uniform one, and tends to it as N
+    grows. Wong, *Theory of Ground Vehicles*, on the multi-peak pressure of
+    tracks with road wheels.
+
+    Examples
+    --------
+    Two road wheels (N = 1) under the default case's track at 10 % slip:
+
+    >>> round(float(multipeak_thrust(0.1, 12e3, 1.5, 0.4, 2.69e3, 29.9, 0.025, 1)), 3)
+    6551.607
+    >>> round(float(uniform_thrust(0.1, 12e3, 1.5, 0.4, 2.69e3, 29.9, 0.025)), 3)
+    7098.773
+    """
+    N = check_range("spacings", spacings, 1)
+    if np.any(N != np.round(N)):
+        raise InputError(f"spacings = {np.asarray(N).ravel()[0]!r} must be a whole number "
+                         "(road wheels - 1)")
+    uniform = uniform_thrust(slip, load, contact_length, width, c_a, delta, K)
+    lam = np.asarray(slip, dtype=float) * contact_length / K
+    tan_d = np.tan(np.radians(delta))
+    peaks = np.asarray(load, dtype=float) * tan_d * (-lam * np.expm1(-lam)) / (
+        lam**2 + (2.0 * np.pi * N) ** 2)
+    return uniform - peaks

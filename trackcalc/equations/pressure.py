@@ -44,6 +44,7 @@ from ..core.errors import InputError, check_range
 
 __all__ = [
     "uniform_pressure",
+    "multipeak_pressure",
     "centre_of_pressure",
     "trapezoid_end_pressures",
     "trapezoid_end_pressures_derivative",
@@ -83,6 +84,49 @@ def uniform_pressure(weight, width, length):
     b = check_range("width", width, 0, lo_open=True, unit="m")
     L = check_range("contact_length", length, 0, lo_open=True, unit="m")
     return W / (b * L)
+
+
+def multipeak_pressure(x, mean_pressure, length, spacings):
+    r"""Wong's multi-peak pressure under a track on road wheels.
+
+    Parameters
+    ----------
+    x : array_like
+        distance from the front of the contact, in [0, L] [m]
+    mean_pressure : array_like
+        mean ground pressure :math:`\bar p = W_t/(bL)`, >= 0 [Pa]
+    length : array_like
+        contact length L, > 0 [m]
+    spacings : array_like
+        N, the number of road-wheel spacings (road wheels − 1), >= 1 [-]
+
+    Returns
+    -------
+    p : ndarray
+        ground pressure at x [Pa]
+
+    Notes
+    -----
+    .. math:: p(x) = \bar p\left[1 + \cos\frac{2N\pi x}{L}\right]
+
+    A peak of :math:`2\bar p` under each of the N + 1 road wheels, at both
+    ends of the contact and every :math:`L/N` between, and zero pressure
+    half-way between two wheels: the pressure of a track with road wheels
+    and little tension, after Wong (*Theory of Ground Vehicles*, the
+    multi-peak distribution of tracks). It integrates to :math:`\bar p L`
+    over whole periods, so the track carries its load :math:`W_t`. With
+    ``spacings = 1`` (front and rear wheels only) the pressure peaks at the
+    two ends and vanishes in the middle.
+
+    Examples
+    --------
+    >>> [round(float(v), 6) for v in multipeak_pressure([0.0, 0.375, 0.75, 1.5], 20e3, 1.5, 1)]
+    [40000.0, 20000.0, 0.0, 40000.0]
+    """
+    L = check_range("contact_length", length, 0, lo_open=True, unit="m")
+    N = check_range("spacings", spacings, 1)
+    pbar = check_range("mean_pressure", mean_pressure, 0, unit="Pa")
+    return pbar * (1.0 + np.cos(2.0 * np.pi * N * np.asarray(x, dtype=float) / L))
 
 
 def centre_of_pressure(length, cg_ahead, drawbar_pull, drawbar_height, weight):
