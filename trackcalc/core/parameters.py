@@ -22,8 +22,8 @@ from .units import SI_UNITS, likely_units, parse_number, to_si
 
 __all__ = ["Parameter", "PARAMETERS", "FIT_QUANTITIES", "MODEL_NAMES", "FLAT_MODELS",
            "WHEELED_MODELS", "SINKAGE_MODES",
-           "EXIT_RULES", "SHEAR_LAWS", "INTERNAL_RESISTANCE_RULES", "spec", "parameter", "by_key",
-           "display_unit", "CASE_TABLES", "key_hint", "implausible"]
+           "EXIT_RULES", "SHEAR_LAWS", "INTERNAL_RESISTANCE_RULES", "TENSIONERS", "spec",
+           "parameter", "by_key", "display_unit", "CASE_TABLES", "key_hint", "implausible"]
 
 #: The flat track models: a pressure distribution over a flat contact of length L.
 FLAT_MODELS = ("uniform", "trapezoidal")
@@ -47,6 +47,12 @@ SHEAR_LAWS = ("rubber", "soil")
 #: How the running gear's internal resistance is found: the chapter's fraction of
 #: the tractive effort (section 4.6) or Wong's empirical rule in weight and speed.
 INTERNAL_RESISTANCE_RULES = ("fraction", "wong")
+
+#: What holds the track's tension, and so the friction drive's limit (eq. 4.32;
+#: docs/model.md, section 3.8): a constant-force tensioner that holds the slack side at
+#: the pretension (the chapter's eq. 4.32), or wheel centres locked (a threaded rod and
+#: lock nuts, the prototype's), which hold the loop's mean tension at the pretension.
+TENSIONERS = ("constant", "locked")
 
 
 @dataclass(frozen=True)
@@ -428,6 +434,22 @@ PARAMETERS: tuple[Parameter, ...] = (
     _P("track", "wrap_angle", "θ_w", "angle", "wrap angle on the drive wheel (eq. 4.32)", 180.0,
        0, 360, lo_open=True, label="wrap angle θ_w", source="eq. 4.32 (the chapter's π')",
        typical=(30.0, 360.0), **_DEG),
+    _P("track", "tensioner", "", "choice",
+       'what holds the track\'s tension: "constant" (a tensioner holds the slack side at T_0: '
+       'eq. 4.32) or "locked" (wheel centres locked: the loop\'s mean tension stays T_0, a '
+       "lower drive limit; docs/model.md, section 3.8)", "constant", choices=TENSIONERS,
+       label="tensioner", source="eq. 4.32 (constant); belt-drive theory (locked)", **_TEXT),
+    _P("track", "tight_share", "a", "dimensionless",
+       'tensioner = "locked": share of the track loop at the tight side\'s tension (1/2 the '
+       "classic two-span belt; about 0.26 for a rear drive, 0.76 for a front drive: "
+       "equations.drive.tight_share_estimate)", 0.5, 0, 1, lo_open=True, hi_open=True,
+       label="tight share a", source="docs/model.md, section 3.8 (locked wheel centres)",
+       **_ONE),
+    _P("track", "drive_friction_kinetic", "μ_k", "dimensionless",
+       "kinetic friction coefficient between drive wheel and track once the track slips on it, "
+       "<= drive_friction; not given: the same as drive_friction", _OPT, 0, None, lo_open=True,
+       label="kinetic drive friction μ_k", source="docs/model.md, section 3.8 (belt slip)",
+       typical=(0.05, 2.0), **_ONE),
     _P("track", "internal_loss", "f_i", "dimensionless",
        "internal losses, fraction of tractive effort (section 4.6)", 0.03, 0, 1, hi_open=True,
        label="internal loss f_i", source="chapter section 4.6", **_ONE),
@@ -558,7 +580,9 @@ CASE_TABLES = ("soil", "vehicle", "track")
 
 def _near(name: str, candidates) -> list[str]:
     """The candidates ``name`` is most likely a misspelling of: the same letters in another
-    case first, then :func:`difflib.get_close_matches` on lower case (best first)."""
+    case first, then :func:`difflib.get_close_matches` on lower case (best first; the
+    second only if its likeness is within 0.2 of the first's: ``pretention`` is
+    ``pretension``, not also ``tensioner``)."""
     candidates = list(candidates)
     low = {}
     for c in candidates:
@@ -566,7 +590,11 @@ def _near(name: str, candidates) -> list[str]:
     same = [c for c in candidates if c.lower() == name.lower() and c != name]
     if same:
         return same
-    return [low[m] for m in difflib.get_close_matches(name.lower(), list(low), n=2)]
+    near = difflib.get_close_matches(name.lower(), list(low), n=2)
+    if len(near) == 2:  # a second guess only if it is nearly as close as the first
+        best, second = (difflib.SequenceMatcher(None, name.lower(), m).ratio() for m in near)
+        near = near if second >= best - 0.2 else near[:1]
+    return [low[m] for m in near]
 
 
 def key_hint(table: str, key: str, known=None, spell=None) -> str:

@@ -67,6 +67,9 @@ class Track:
     pretension: float
     drive_friction: float
     wrap_angle: float = 180.0
+    tensioner: str = "constant"
+    tight_share: float = 0.5
+    drive_friction_kinetic: float | None = None  # None: the same as drive_friction
     internal_loss: float = 0.03
     internal_resistance_rule: str = "fraction"
     shear: str = "rubber"
@@ -372,8 +375,10 @@ class Case:
         symbol), the number to six significant digits.  The origin (a path) is left out,
         so that the text does not depend on where a case file lies.  The shear
         law (``shear = soil``), the internal-resistance rule
-        (``internal_resistance_rule = wong``) and the speed are shown only where the
-        case sets them: a default case reads as it did before they existed.
+        (``internal_resistance_rule = wong``), the speed, the tensioner (with its
+        tight share ``a`` when ``locked``) and the kinetic drive friction are shown
+        only where the case sets them: a default case reads as it did before they
+        existed.
         A value with an uncertainty (:attr:`uncertainty`) is shown with its
         standard deviation, ``K = 25 ± 2 mm``; correlations are not shown.
 
@@ -404,6 +409,10 @@ class Case:
           T_0 = 2.5 kN, μ = 0.5, θ_w = 180 deg, f_i = 0.03
           sinkage = equilibrium, β = auto, exit_rule = ratio, exit_ratio = 0.333333, C = 0.333333
           shear = soil, internal_resistance_rule = wong
+        >>> locked = default_case().replace(track__tensioner="locked",
+        ...                                 track__drive_friction_kinetic=0.4)
+        >>> print(locked.summary().splitlines()[7])
+          tensioner = locked, a = 0.5, μ_k = 0.4
         >>> sure = dataclasses.replace(default_case(), uncertainty=Uncertainty(
         ...     ("soil.K",), (0.002,), ((1.0,),)))
         >>> print(sure.summary().splitlines()[1])
@@ -416,6 +425,7 @@ class Case:
             ("vehicle", ("weight", "tracks", "cg_ahead", "drawbar_height", "speed")),
             ("track", ("width", "contact_length", "wheel_radius", "wheel_spacing")),
             ("track", ("pretension", "drive_friction", "wrap_angle", "internal_loss")),
+            ("track", ("tensioner", "tight_share", "drive_friction_kinetic")),
             ("track", ("sinkage", "tilt", "exit_rule", "exit_ratio", "okello_C")),
             ("track", ("shear", "internal_resistance_rule")),
         )
@@ -432,6 +442,8 @@ class Case:
                 return None  # an optional key the case leaves out
             elif key in _SHOWN_WHEN_SET and value == p.default:
                 return None
+            elif key == "tight_share" and self.track.tensioner != "locked":
+                return None  # used only by the locked tensioner
             elif isinstance(value, str) or p.kind == "int":
                 shown = f"{value}"
             else:  # the registry's display unit ("-" is left out)
@@ -489,7 +501,7 @@ def _replace_hint(name: str) -> str:
 
 
 #: Choices :meth:`Case.summary` shows only when the case does not take the default.
-_SHOWN_WHEN_SET = frozenset({"shear", "internal_resistance_rule"})
+_SHOWN_WHEN_SET = frozenset({"shear", "internal_resistance_rule", "tensioner"})
 
 
 def check_case(soil: Soil, vehicle: Vehicle, track: Track) -> None:
@@ -502,9 +514,12 @@ def check_case(soil: Soil, vehicle: Vehicle, track: Track) -> None:
         the wheels overlap (``l_w <= 2r``) or the centre of gravity lies
         beyond the contact (``|e| >= L/2``); for ``[track] shear = "soil"``
         without ``[soil] c`` and ``phi``, and ``[track] internal_resistance_rule =
-        "wong"`` without ``[vehicle] speed``.
+        "wong"`` without ``[vehicle] speed``; for a ``[track] tensioner`` not in
+        :data:`~trackcalc.core.parameters.TENSIONERS`, a ``tight_share`` outside
+        (0, 1) and a ``drive_friction_kinetic`` above ``drive_friction``.
     """
     track_shear(soil, track)
+    _check_drive(track)
     if track.internal_resistance_rule == "wong" and vehicle.speed is None:
         p = spec("vehicle")["speed"]
         raise InputError(
@@ -530,6 +545,34 @@ def check_case(soil: Soil, vehicle: Vehicle, track: Track) -> None:
         raise InputError(
             f"[vehicle] cg_ahead = {vehicle.cg_ahead:g} m puts the centre of gravity beyond "
             f"the contact: valid range (-{half:g}, {half:g}) m (half the contact length)")
+
+
+def _check_drive(track: Track) -> None:
+    """The drive's keys of a track built without the case-file reader, one line each."""
+    known = spec("track")["tensioner"].choices
+    if track.tensioner not in known:
+        raise InputError(f"[track] tensioner = {track.tensioner!r} is not one of "
+                         f"{', '.join(known)}")
+    a = np.asarray(track.tight_share, dtype=float)
+    if not np.all((a > 0.0) & (a < 1.0)):
+        shown = f"{float(a):g}" if a.ndim == 0 else "values"
+        raise InputError(f"[track] tight_share = {shown} is outside the valid range (0, 1)")
+    mu_k = track.drive_friction_kinetic
+    if mu_k is not None:
+        k = np.asarray(mu_k, dtype=float)
+        if not np.all(k > 0.0):
+            raise InputError(f"[track] drive_friction_kinetic = {_shown(k)} is outside the "
+                             "valid range (0, inf)")
+        if np.any(k > np.asarray(track.drive_friction, dtype=float)):
+            raise InputError(
+                f"[track] drive_friction_kinetic = {_shown(k)} exceeds drive_friction = "
+                f"{_shown(np.asarray(track.drive_friction, dtype=float))}: the kinetic "
+                "friction must not exceed the static (valid range (0, drive_friction])")
+
+
+def _shown(x: np.ndarray) -> str:
+    """A number of a message, or ``values`` for an array of them."""
+    return f"{float(x):g}" if x.ndim == 0 else "values"
 
 
 def _cross_checks(soil: Soil, vehicle: Vehicle, track: Track):
@@ -563,7 +606,11 @@ def passes_cross_checks(soil: Soil, vehicle: Vehicle, track: Track):
     if track.internal_resistance_rule == "wong" and vehicle.speed is None:
         check_case(soil, vehicle, track)  # raises, with its message
     _, finite, positive, wheels, inside = _cross_checks(soil, vehicle, track)
-    return finite & positive & wheels & inside
+    ok = finite & positive & wheels & inside
+    if track.drive_friction_kinetic is not None:  # mu_k <= mu, set by set
+        ok = ok & np.logical_not(np.asarray(track.drive_friction_kinetic)
+                                 > np.asarray(track.drive_friction))
+    return ok
 
 
 def make_run(models, start, stop, num, where: str = "", label: str = "[run] slip.") -> Run:

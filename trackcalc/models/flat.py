@@ -22,7 +22,6 @@ from ..equations.contact import (
     ContactForces,
     integrate_contact_stresses,
 )
-from ..equations.drive import friction_drive_limit
 from ..equations.pressure import (
     centre_of_pressure,
     linear_contact,
@@ -35,6 +34,7 @@ from ..equations.quadrature import graded_nodes, grading_levels
 from ..equations.resistance import compaction_resistance, compaction_resistance_derivative
 from ..equations.soil import bekker_sinkage, bekker_sinkage_derivative
 from .case import Case
+from .drive import drive_limit
 from .results import check_slip, internal_terms, track_result
 from .validity import check_load_bearing, check_sinkage
 
@@ -218,7 +218,7 @@ def _trapezoid_superposed(case: Case, i, t, w):
                                    _node_axis(b, 2), contract=_stacked(case))
     Fc, Fs, Fe = f.thrust[:, 0], f.thrust[:, 1], f.thrust[:, 2]
     pbar = uniform_pressure(Wt, b, L)
-    limit = friction_drive_limit(tr.pretension, tr.drive_friction, tr.wrap_angle)
+    limit = drive_limit(tr)
     fi, fixed = internal_terms(case)  # R_i = fi F_t + fixed, per track
     # The Newton loop calls the equations without their argument checks: the case
     # has checked the soil (n > 0, k_c/b + k_phi > 0), the centre of pressure is

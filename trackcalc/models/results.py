@@ -13,12 +13,12 @@ import numpy as np
 
 from ..core.errors import InputError, check_range
 from ..equations.drive import (
-    friction_drive_limit,
     internal_resistance,
     wong_running_gear_resistance,
 )
 from ..equations.performance import drawbar_pull
 from .case import Case
+from .drive import drive_limit
 
 __all__ = ["RESULT_COLUMNS", "DIAGNOSTIC_COLUMNS", "track_result", "internal_terms",
            "track_internal_resistance", "check_slip"]
@@ -64,7 +64,7 @@ RESULT_COLUMNS = [
 def track_result(case: Case, soil_thrust, external, extra):
     """Drive limit, internal losses and drawbar pull of one track."""
     tr = case.track
-    limit = friction_drive_limit(tr.pretension, tr.drive_friction, tr.wrap_angle)
+    limit = drive_limit(tr)
     thrust = np.minimum(soil_thrust, limit)
     internal = track_internal_resistance(case, thrust)
     out = {

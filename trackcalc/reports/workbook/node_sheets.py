@@ -16,12 +16,12 @@ import math
 
 import numpy as np
 
-from ...equations.drive import friction_drive_limit
 from ...equations.geometry import tilt_angle
 from ...equations.pressure import uniform_pressure
 from ...equations.resistance import compaction_resistance
 from ...equations.soil import bekker_modulus, bekker_sinkage
 from ...models.case import Case
+from ...models.drive import drive_limit
 from ..sheetlayout import column_letter, page_setup
 from .cells import (
     LINE_HEIGHT,
@@ -237,7 +237,7 @@ def _common_items(case, pre, slip, F_fix):
     Wt = case.track_load
     soil_shear = case.shear_law.law == "soil"
     k = float(bekker_modulus(s.k_c, s.k_phi, tr.width))
-    Fmax = float(friction_drive_limit(tr.pretension, tr.drive_friction, tr.wrap_angle))
+    Fmax = float(drive_limit(tr))
     solver = [
         dict(label="slip", symbol="i", unit="-", value=float(slip), name=f"{pre}_slip",
              note="the node slip of this export (Inputs run.node_slip)"),

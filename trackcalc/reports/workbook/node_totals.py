@@ -13,8 +13,8 @@ from __future__ import annotations
 
 import math
 
-from ...equations.drive import friction_drive_limit
 from ...equations.performance import tractive_efficiency
+from ...models.drive import drive_limit
 from ...models.results import track_internal_resistance
 from .cells import Check
 from .formulas import (
@@ -107,7 +107,7 @@ def _performance_items(case, q: SheetSums, model, pre, row, Re_sh):
     nt, W, Wt = case.vehicle.tracks, case.vehicle.weight, case.track_load
     tr = case.track
     tol, Ft_tc, Ri_tc, Fh_tc, Re_tc = q.tol, q.Ft_tc, q.Ri_tc, q.Fh_tc, q.Re_tc
-    Fmax = float(friction_drive_limit(tr.pretension, tr.drive_friction, tr.wrap_angle))
+    Fmax = float(drive_limit(tr))
     Ft_sh = min(q.Fs_sh, Fmax)
     Ri_sh = float(track_internal_resistance(case, Ft_sh))
     Fh_sh = Ft_sh - Re_sh - Ri_sh  # as the cell computes it, (F_t - R_e) - R_i

@@ -12,11 +12,11 @@ from __future__ import annotations
 import numpy as np
 
 from ...equations.contact import uniform_thrust
-from ...equations.drive import friction_drive_limit
 from ...equations.pressure import uniform_pressure
 from ...equations.resistance import track_compaction_resistance
 from ...equations.soil import bekker_modulus, bekker_sinkage
 from ...models.case import Case
+from ...models.drive import drive_limit
 from ..sheetlayout import column_letter, page_setup
 from .cells import LINE_HEIGHT, Check, Writer, bold, number_format, wrapped_lines
 from .formulas import (
@@ -66,7 +66,7 @@ def write_uniform(w: Writer, ws, case: Case, df):
     Re = float(track_compaction_resistance(Wt, tr.width, tr.contact_length, s.k_c, s.k_phi, s.n))
     # eq. 4.1 over the contact area b L under the uniform pressure
     Flim = tr.width * tr.contact_length * float(case.shear_law.strength(p))
-    Fmax = float(friction_drive_limit(tr.pretension, tr.drive_friction, tr.wrap_angle))
+    Fmax = float(drive_limit(tr))
     derived = [
         ("load on one track", "W_t", "uf_Wt", xl_track_load("in_weight", "in_tracks"), Wt, "N",
          "D1: W_t = W / n_t"),
