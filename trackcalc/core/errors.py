@@ -19,6 +19,7 @@ __all__ = [
     "CaseFileError",
     "SolverError",
     "PlausibilityWarning",
+    "StickSlipWarning",
     "check_range",
     "check_finite",
     "as_float_array",
@@ -62,6 +63,17 @@ class PlausibilityWarning(UserWarning):
     probably meant (``did you mean "400 mm"?``).  The command line prints it
     as one line, ``trackcalc: warning: ...``; turn it into an error with
     ``warnings.simplefilter("error", PlausibilityWarning)``.
+    """
+
+
+class StickSlipWarning(UserWarning):
+    """The track slips on its drive wheel with a kinetic friction below the static one.
+
+    With ``[track] drive_friction_kinetic`` below ``drive_friction``, once the
+    belt slips it passes only the kinetic limit, less than what held it:
+    the drive will stick and slip (a judder), and the steady state computed
+    (the kinetic limit, the soil at the slip that gives it) is an average of
+    it.  The command line prints it as one line, ``trackcalc: warning: ...``.
     """
 
 

@@ -33,6 +33,7 @@ from ..core.errors import InputError, PlausibilityWarning, SolverError
 from ..core.parameters import FLAT_MODELS, spec
 from ..equations.quadrature import graded_nodes, grading_levels
 from .case import Case, passes_cross_checks
+from .drive import with_belt_slip
 from .flat import flat_points
 from .results import check_slip
 from .sweep import MODELS, result_columns, solve_model
@@ -246,7 +247,9 @@ def _solve_flat(case: Case, model: str, names, values, slip, sinkage):
     by :func:`~trackcalc.models.flat.flat_points`, every (set, slip) point
     at once.  A set with a point the block cannot solve, or that sinks
     deeper than the wheel radius, is solved again by the serial loop, which
-    gives its error message (or its result).
+    gives its error message (or its result); so is a set whose track slips on its
+    drive wheel at some slip (its soil's slip is one root per set,
+    :func:`~trackcalc.models.drive.with_belt_slip`).
     """
     keys = case_keys(names)
     n, m = values.shape[0], slip.size
@@ -288,7 +291,12 @@ def _solve_flat(case: Case, model: str, names, values, slip, sinkage):
             redo.extend(block)
             continue
         r = np.asarray(stack.track.wheel_radius)
-        bad = (failed | ~(out["max_sinkage"] < r)).reshape(rows.size, m).any(axis=1)
+        # a set whose belt slips on its drive wheel somewhere: the serial loop finds its
+        # soil's slip (models.drive.with_belt_slip, one root per set)
+        limited = np.asarray(out["drive_limited"], dtype=bool)
+        out = with_belt_slip(stack, out, ip) if not limited.any() else {
+            **out, "soil_slip": ip, "belt_slip": np.zeros_like(ip)}
+        bad = (failed | limited | ~(out["max_sinkage"] < r)).reshape(rows.size, m).any(axis=1)
         good = ~bad
         _store_block(columns, result_columns(stack, out, ip), rows, good, n, m)
         ok[rows[good]] = True

@@ -18,7 +18,7 @@ from ..equations.drive import (
 )
 from ..equations.performance import drawbar_pull
 from .case import Case
-from .drive import drive_limit
+from .drive import drive_columns, drive_limit
 
 __all__ = ["RESULT_COLUMNS", "DIAGNOSTIC_COLUMNS", "track_result", "internal_terms",
            "track_internal_resistance", "check_slip"]
@@ -29,6 +29,11 @@ __all__ = ["RESULT_COLUMNS", "DIAGNOSTIC_COLUMNS", "track_result", "internal_ter
 DIAGNOSTIC_COLUMNS = [
     ("soil_thrust", "soil_thrust_N", True),
     ("drive_limited", "drive_limited", False),
+    ("drive_limit", "drive_limit_N", True),
+    ("drive_utilisation", "drive_utilisation", False),
+    ("required_pretension", "required_pretension_N", False),
+    ("soil_slip", "soil_slip", False),
+    ("belt_slip", "belt_slip", False),
     ("vertical_force", "vertical_force_N", True),
     ("vertical_residual", "vertical_residual_N", True),
     ("weight_transfer_residual", "weight_transfer_residual_N", True),
@@ -62,7 +67,14 @@ RESULT_COLUMNS = [
 
 
 def track_result(case: Case, soil_thrust, external, extra):
-    """Drive limit, internal losses and drawbar pull of one track."""
+    """Drive limit, internal losses and drawbar pull of one track.
+
+    The tractive effort is the soil thrust, at most the drive's limit
+    (:func:`~trackcalc.models.drive.drive_limit`, the case's tensioner); the
+    drive's columns (:func:`~trackcalc.models.drive.drive_columns`) are those
+    of the thrust demanded.  The soil's and the belt's slips are added by
+    :func:`~trackcalc.models.drive.with_belt_slip`, which the sweep calls.
+    """
     tr = case.track
     limit = drive_limit(tr)
     thrust = np.minimum(soil_thrust, limit)
@@ -74,6 +86,7 @@ def track_result(case: Case, soil_thrust, external, extra):
         "drawbar_pull": drawbar_pull(thrust, external + internal),
         "soil_thrust": soil_thrust,
         "drive_limited": soil_thrust > limit,
+        **drive_columns(case, soil_thrust),
     }
     out.update(extra)
     return out

@@ -33,6 +33,7 @@ from ..equations.soil import (
     shear_stress_development,
 )
 from .case import MAX_SLIPS, Case
+from .drive import with_belt_slip
 from .flat import flat_nodes, linear_nodes, trapezoidal_track, uniform_track
 from .results import DIAGNOSTIC_COLUMNS, check_slip
 from .wheeled import flexible_track, rigid_track, solve_wheeled
@@ -140,10 +141,19 @@ def sweep_arguments(case: Case, model, slip=None):
 
 
 def solve_model(case: Case, model: str, slip, sinkage=None) -> dict:
-    """One model's per-track results at the slips: the dict of :data:`MODELS`' functions."""
+    """One model's per-track results at the slips: the dict of :data:`MODELS`' functions.
+
+    With the belt's slip (:func:`~trackcalc.models.drive.with_belt_slip`): where the
+    soil would demand more than the drive passes, the state is the model's at the
+    soil's slip, ``soil_slip`` and ``belt_slip`` say how the wheel's slip is shared.
+    """
     if model in FLAT_MODELS:
-        return MODELS[model](case, slip)
-    return MODELS[model](case, slip, sinkage=sinkage)
+        def solve(s):
+            return MODELS[model](case, s)
+    else:
+        def solve(s):
+            return MODELS[model](case, s, sinkage=sinkage)
+    return with_belt_slip(case, solve(slip), slip, solve)
 
 
 def result_columns(case: Case, r: dict, slip) -> dict:
@@ -213,7 +223,11 @@ def contact_profile(case: Case, model: str, slip: float, sinkage=None) -> pd.Dat
 
 
 def _solve_profile(case: Case, model: str, slip, sinkage=None):
-    """:func:`contact_profile`'s frame, the per-track results of the same solve, the slip."""
+    """:func:`contact_profile`'s frame, the per-track results of the same solve, the soil's slip.
+
+    Where the track slips on its drive wheel the profile is that at the soil's slip
+    (:func:`~trackcalc.models.drive.with_belt_slip`), as the sweep's state is.
+    """
     if not isinstance(model, str) or model not in MODELS:
         raise InputError(f"unknown model {model!r}; valid models: {', '.join(MODELS)}")
     i = check_range("slip", slip, 0, 1)
@@ -222,7 +236,8 @@ def _solve_profile(case: Case, model: str, slip, sinkage=None):
     i = float(i.reshape(()))
     s, tr = case.soil, case.track
     if model in FLAT_MODELS:
-        state = MODELS[model](case, np.array([i]))
+        state = solve_model(case, model, np.array([i]))
+        i = float(state["soil_slip"][0])  # the soil's slip: the wheel's below the drive limit
         t, w = flat_nodes(case)
         lc, arc, wl, p = linear_nodes(case, state["centre_of_pressure"], t, w)
         arc, wl, p = arc[0], wl[0], p[0]
@@ -230,6 +245,12 @@ def _solve_profile(case: Case, model: str, slip, sinkage=None):
         z = bekker_sinkage(p, s.k_c, s.k_phi, s.n, tr.width)
     else:
         state, prof, p = solve_wheeled(case, np.array([i]), model, sinkage)
+        if state["drive_limited"][0]:  # the belt slips: the profile at the soil's slip
+            state = solve_model(case, model, np.array([i]), sinkage)
+            _, prof, p = solve_wheeled(case, state["soil_slip"], model, sinkage)
+        else:
+            state = with_belt_slip(case, state, np.array([i]))
+        i = float(state["soil_slip"][0])
         arc, horiz, z, theta = prof.l[0], prof.x[0], prof.z[0], prof.theta[0]
         wl, wp, p = prof.w[0], prof.wp[0], p[0]
         x = prof.x_origin[0] + horiz
@@ -452,7 +473,8 @@ def contact_solution(case: Case, model: str, slip: float, sinkage=None) -> Conta
     >>> len(sol.ends), round(float(sol.state["drawbar_pull_N"]), 1)
     (2, 10434.1)
     """
-    profile, r, i = _solve_profile(case, model, slip, sinkage)
+    profile, r, _ = _solve_profile(case, model, slip, sinkage)
+    i = float(check_range("slip", slip, 0, 1).reshape(()))  # the wheel's slip
     slips = np.array([i])
     state = pd.DataFrame({"model": model, "slip": slips,
                           **result_columns(case, r, slips)}).iloc[0]
