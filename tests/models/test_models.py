@@ -245,14 +245,14 @@ def test_drive_limit_caps_thrust(case, model):
     df = sweep(c, model, i)
     nt = c.vehicle.tracks
     per_track = df["tractive_effort_N"].to_numpy() / nt
-    soil = MODELS[model](c, i)["soil_thrust"]  # per track
+    # per track: the thrust demanded, the model's without a drive limit (issue 18: the
+    # trapezoidal model's weight transfer is that of the pull the soil would give)
+    soil = MODELS[model](c.replace(track__pretension="1000 kN"), i)["soil_thrust"]
     np.testing.assert_allclose(df["soil_thrust_N"], nt * soil, rtol=4 * EPS)  # a vehicle total
-    # above the limit the thrust is the soil's at its own slip, where it equals the limit:
-    # to the root find's tolerance (1e-14 in slip), within 1e-12 of it (issue 18)
-    np.testing.assert_allclose(per_track, np.minimum(soil, limit), rtol=1e-12)
+    np.testing.assert_allclose(per_track, np.minimum(soil, limit), rtol=4 * EPS)
     assert df["drive_limited"].tolist() == list(soil > limit)
     assert df["drive_limited"].any() and not df["drive_limited"].iloc[0]
-    assert per_track.max() == pytest.approx(limit, rel=1e-12)
+    assert per_track.max() == pytest.approx(limit, rel=4 * EPS)
     # the internal loss is taken on what the drive transmits
     np.testing.assert_allclose(df["internal_resistance_N"], 0.03 * df["tractive_effort_N"],
                                rtol=4 * EPS)

@@ -33,6 +33,7 @@ from ..iotools.casefile import default_case
 from ..iotools.load import load_case
 from ..iotools.workbook_reader import read_workbook
 from ..models.case import make_run
+from ..models.drive import drive_onsets, drive_text
 from ..models.outcome import sweep_models
 from ..reports import workbook  # write_workbook looked up at each call (a test replaces it)
 from ..reports.bandsheet import bands_csv_text
@@ -100,6 +101,8 @@ def cmd_run(args, outputs: OutputTransaction) -> int:
             "-o results.csv, or pipe the output")
     else:
         say(format_table(df))
+    for line in drive_text(case, drive_onsets(df, case)):  # what the pretension must be
+        say(line)
     _report_outcome(outcome, where)
     sampled = [m for m in models if outcome.failure(m) is None]
     if args.samples is not None and len(sampled) < len(models):

@@ -24,16 +24,17 @@ slips above the limit), and every slip above the limit has the same state.
 
 from __future__ import annotations
 
+import dataclasses
 import warnings
 
 import numpy as np
 
-from ..core.errors import StickSlipWarning
+from ..core.errors import StickSlipWarning, TrackcalcError
 from ..equations.drive import belt_slip, friction_drive_limit, required_pretension
 from .case import Case, Track
 
 __all__ = ["drive_tight_share", "drive_limit", "drive_columns", "with_belt_slip",
-           "soil_slip_at_force", "DRIVE_KEYS"]
+           "soil_slip_at_force", "drive_onsets", "drive_text", "DRIVE_KEYS"]
 
 #: The per-track results the drive adds to a model's (the sweep's columns
 #: ``drive_limit_N``, ``drive_utilisation``, ``required_pretension_N``, ``soil_slip``,
@@ -113,14 +114,16 @@ def drive_columns(case: Case, soil_thrust) -> dict:
             "required_pretension": np.broadcast_to(need, F.shape).copy()}
 
 
-def soil_slip_at_force(solve, force, lo, hi, thrust_lo=None):
+def soil_slip_at_force(case: Case, solve, force, lo, hi, thrust_lo=None):
     r"""The soil's slip at which a model's soil thrust equals a force: a bracketed root.
 
     Parameters
     ----------
+    case : Case
+        the calculation case [-]
     solve : callable
-        ``solve(slips)``: the model's per-track results at an array of slips
-        (``"soil_thrust"`` among them) [-]
+        ``solve(case, slips)``: the model's per-track results at an array of
+        slips (``"soil_thrust"`` among them) [-]
     force : float
         the thrust wanted, one track [N]
     lo, hi : float
@@ -132,7 +135,8 @@ def soil_slip_at_force(solve, force, lo, hi, thrust_lo=None):
     Returns
     -------
     float
-        the slip in [lo, hi] (Brent's method, to 1e-14 in slip); ``lo`` if
+        the slip in [lo, hi] (Brent's method, to 1e-14 in slip, on the side
+        where the thrust is not below ``force``); ``lo`` if
         the thrust there already reaches ``force`` (a drive without
         pretension passes no thrust: the soil's slip is 0) [-]
 
@@ -152,22 +156,39 @@ def soil_slip_at_force(solve, force, lo, hi, thrust_lo=None):
     >>> from trackcalc import default_case
     >>> from trackcalc.models.flat import uniform_track
     >>> case = default_case()
-    >>> i_s = soil_slip_at_force(lambda s: uniform_track(case, s), 3278.971, 0.0, 0.2)
+    >>> i_s = soil_slip_at_force(case, uniform_track, 3278.971, 0.0, 0.2)
     >>> round(i_s, 6), round(float(uniform_track(case, [i_s])["soil_thrust"][0]), 3)
     (0.017776, 3278.971)
     """
     from scipy.optimize import brentq
 
     def excess(s):
-        return float(np.asarray(solve(np.array([s]))["soil_thrust"]).ravel()[0]) - force
+        return float(np.asarray(solve(case, np.array([s]))["soil_thrust"]).ravel()[0]) - force
 
     below = excess(lo) if thrust_lo is None else thrust_lo - force
     if below >= 0.0 and lo > 0.0:  # round-off at a bracket from another solve: from 0
         lo, below = 0.0, excess(0.0)
     if below >= 0.0:
         return float(lo)
-    return float(brentq(excess, lo, hi, xtol=1e-14, rtol=4.0 * np.finfo(float).eps,
-                        maxiter=200))
+    x = float(brentq(excess, lo, hi, xtol=1e-14, rtol=4.0 * np.finfo(float).eps, maxiter=200))
+    # on the side of the bracket where the thrust reaches the force: there the drive passes
+    # exactly its limit (min(F_s, F_max) = F_max), as it did before the belt's slip
+    step = 1e-14
+    while x < hi and excess(x) < 0.0:
+        x, step = min(x + step, hi), 2.0 * step
+    return x
+
+
+def _unlimited(case: Case) -> Case:
+    """The case with a drive that passes any thrust: its limit is inf.
+
+    A constant tensioner, a pretension of 1 N and a friction of 1000, whose
+    e^(mu theta) overflows: :func:`~trackcalc.equations.drive.friction_drive_limit`
+    gives inf.  Built without the case's checks (it is no case a user gives).
+    """
+    track = dataclasses.replace(case.track, tensioner="constant", pretension=1.0,
+                                drive_friction=1e3, drive_friction_kinetic=None)
+    return dataclasses.replace(case, track=track)
 
 
 def with_belt_slip(case: Case, r: dict, slip, solve=None) -> dict:
@@ -184,15 +205,19 @@ def with_belt_slip(case: Case, r: dict, slip, solve=None) -> dict:
     slip : ndarray
         the wheel's slips, of the shape of ``r``'s arrays [-]
     solve : callable, optional
-        ``solve(slips)``: the model at other slips; None: no slip is above
-        the limit (the caller has checked), only the columns are added [-]
+        ``solve(case, slips)``: the model at other slips (and for another
+        case: the demand is the model's without a drive limit); None: no slip
+        is above the limit (the caller has checked), only the columns are
+        added [-]
 
     Returns
     -------
     dict of ndarray
         ``r`` with ``soil_slip`` and ``belt_slip`` [-]; where the belt slips,
-        every result but those of :data:`DRIVE_KEYS` (the demand at the
-        wheel's slip) is the model's at the soil's slip.
+        those of :data:`DRIVE_KEYS` are the demand at the wheel's slip (the
+        model's soil thrust there without a drive limit, so that with the
+        largest ``required_pretension`` the drive never limits), every other
+        result the model's at the soil's slip.
 
     Warns
     -----
@@ -221,7 +246,22 @@ def with_belt_slip(case: Case, r: dict, slip, solve=None) -> dict:
             f"{float(i[limited].min()):g}) it passes {force:.6g} N, not the {static:.6g} N that "
             "held it, so the drive will stick and slip; the results are the kinetic limit's",
             StickSlipWarning, stacklevel=3)
-    F = np.asarray(r["soil_thrust"], dtype=float)
+    # the demand: what the soil would develop at the wheel's slip if the drive passed it
+    # all (the weight transfer of the capped solve is that of the limit's pull; not below
+    # it, so that the demand exceeds the limit wherever the capped solve says so);
+    # where that pull has no equilibrium (the chapter's sinkages give thrusts several
+    # times the load) the capped solve's thrust stands for it
+    F = np.array(r["soil_thrust"], dtype=float)
+    try:
+        demand = solve(_unlimited(case), np.broadcast_to(i, shape)[limited])
+    except TrackcalcError:
+        pass
+    else:
+        F[limited] = np.maximum(np.asarray(demand["soil_thrust"], dtype=float), F[limited])
+    out["soil_thrust"] = F
+    for key, value in drive_columns(case, F).items():
+        out[key] = value
+    out["drive_limited"] = limited
     hi = float(i[limited].min())
     below = (F < force) & (i < hi)
     if below.any():
@@ -229,8 +269,8 @@ def with_belt_slip(case: Case, r: dict, slip, solve=None) -> dict:
         lo, thrust_lo = float(i.ravel()[k]), float(F.ravel()[k])
     else:
         lo, thrust_lo = 0.0, None
-    i_s = soil_slip_at_force(solve, force, lo, hi, thrust_lo)
-    state = solve(np.array([i_s]))
+    i_s = soil_slip_at_force(case, solve, force, lo, hi, thrust_lo)
+    state = solve(case, np.array([i_s]))
     for key, value in state.items():
         if key in DRIVE_KEYS or key not in out:
             continue
@@ -240,3 +280,78 @@ def with_belt_slip(case: Case, r: dict, slip, solve=None) -> dict:
     out["belt_slip"] = np.where(limited, belt_slip(np.broadcast_to(i, shape), np.minimum(
         out["soil_slip"], np.broadcast_to(i, shape))), 0.0)
     return out
+
+
+def drive_onsets(frame, case: Case | None = None):
+    """Per model of a sweep: the pretension the drive needs and the slip from which it limits.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        a sweep (:func:`trackcalc.sweep`) of one or several models, with its
+        ``required_pretension_N``, ``drive_limited`` and ``soil_slip`` [-]
+
+    Returns
+    -------
+    pandas.DataFrame
+        one row per model, in the frame's order: ``model``,
+        ``required_pretension_N`` (the largest over the slips: the pretension,
+        per track, at which the case's tensioner passes every thrust demanded,
+        so that the drive never limits over these slips) [N] and
+        ``limited_from_slip`` (the wheel slip from which the track slips on
+        its drive wheel: the soil's slip where its thrust reaches the limit;
+        NaN where the drive never limits over the slips) [-]
+
+    With ``case``'s ``drive_friction_kinetic`` below ``drive_friction`` the
+    soil's slip above the limit is that of the kinetic limit, below the
+    onset: the onset given is then the first slip of the sweep that limits.
+
+    Examples
+    --------
+    >>> from trackcalc import default_case, sweep
+    >>> case = default_case().replace(track__tensioner="locked")
+    >>> on = drive_onsets(sweep(case, ["uniform", "trapezoidal"]))
+    >>> [(m, round(p), round(s, 4)) for m, p, s in on.itertuples(index=False)]
+    [('uniform', 6311, 0.0178), ('trapezoidal', 6405, 0.0176)]
+    """
+    import pandas as pd
+
+    rows = []
+    for model, g in frame.groupby("model", sort=False):
+        limited = g["drive_limited"].to_numpy(dtype=bool)
+        need = g["required_pretension_N"].to_numpy(dtype=float)
+        kinetic = case is not None and case.track.drive_friction_kinetic is not None and (
+            case.track.drive_friction_kinetic < case.track.drive_friction)
+        at = g["slip" if kinetic else "soil_slip"].to_numpy(dtype=float)
+        start = float(at[limited].min()) if limited.any() else float("nan")
+        rows.append((model, float(np.nanmax(need)) if np.isfinite(need).any()
+                     else float("nan"), start))
+    return pd.DataFrame(rows, columns=["model", "required_pretension_N", "limited_from_slip"])
+
+
+def drive_text(case: Case, onsets) -> list[str]:
+    """What :func:`drive_onsets` says, as lines for the command line under its table.
+
+    Examples
+    --------
+    >>> from trackcalc import default_case, sweep
+    >>> case = default_case().replace(track__tensioner="locked")
+    >>> for line in drive_text(case, drive_onsets(sweep(case, "uniform"), case)):
+    ...     print(line)
+    drive: locked tensioner, a = 0.5; pretension 2.5 kN per track
+    drive: it never limits over these slips from a pretension of: uniform 6.31 kN
+    drive: the track slips on its drive wheel from slip 0.0178 (uniform)
+    """
+    tr = case.track
+    which = (f"locked tensioner, a = {tr.tight_share:g}" if tr.tensioner == "locked"
+             else "constant tensioner")
+    need = ", ".join(f"{m} {p / 1e3:.3g} kN" for m, p in zip(
+        onsets["model"], onsets["required_pretension_N"], strict=True) if np.isfinite(p))
+    lines = [f"drive: {which}; pretension {tr.pretension / 1e3:.3g} kN per track",
+             f"drive: it never limits over these slips from a pretension of: "
+             f"{need or 'none computed'}"]
+    slips = [f"{s:.3g} ({m})" for m, s in zip(onsets["model"], onsets["limited_from_slip"],
+                                               strict=True) if np.isfinite(s)]
+    if slips:
+        lines.append(f"drive: the track slips on its drive wheel from slip {', '.join(slips)}")
+    return lines

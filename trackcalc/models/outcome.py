@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-from ..core.errors import PlausibilityWarning, TrackcalcError
+from ..core.errors import PlausibilityWarning, StickSlipWarning, TrackcalcError
 from ..core.parameters import FLAT_MODELS
 from .case import Case
 from .results import RESULT_COLUMNS
@@ -386,6 +386,7 @@ def sweep_models(case: Case, models=None, slip=None, sinkage=None) -> SweepOutco
     frames, failures = [], []
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", PlausibilityWarning)
+        warnings.simplefilter("always", StickSlipWarning)
         check_load_bearing(case)  # what no model can take is an error of the case
         for name in names:
             try:
@@ -398,8 +399,8 @@ def sweep_models(case: Case, models=None, slip=None, sinkage=None) -> SweepOutco
             frames.append(rows)
     found = []
     for w in caught:
-        if issubclass(w.category, PlausibilityWarning):
-            found.append(str(w.message))
+        if issubclass(w.category, (PlausibilityWarning, StickSlipWarning)):
+            found.append(str(w.message))  # the drive's stick-slip said once, as these are
         else:  # not this function's to keep: passed on as it came
             warnings.warn_explicit(w.message, w.category, w.filename, w.lineno, source=w.source)
     for name, rows in zip(names, frames, strict=True):

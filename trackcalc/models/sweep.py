@@ -148,12 +148,12 @@ def solve_model(case: Case, model: str, slip, sinkage=None) -> dict:
     soil's slip, ``soil_slip`` and ``belt_slip`` say how the wheel's slip is shared.
     """
     if model in FLAT_MODELS:
-        def solve(s):
-            return MODELS[model](case, s)
+        def solve(c, s):
+            return MODELS[model](c, s)
     else:
-        def solve(s):
-            return MODELS[model](case, s, sinkage=sinkage)
-    return with_belt_slip(case, solve(slip), slip, solve)
+        def solve(c, s):
+            return MODELS[model](c, s, sinkage=sinkage)
+    return with_belt_slip(case, solve(case, slip), slip, solve)
 
 
 def result_columns(case: Case, r: dict, slip) -> dict:
