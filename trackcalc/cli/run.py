@@ -26,7 +26,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from ..analysis.uncertainty import delta_method, monte_carlo, monte_carlo_memory
-from ..core.errors import CaseFileError, PlausibilityWarning, TrackcalcError
+from ..core.errors import CaseFileError, PlausibilityWarning, StickSlipWarning, TrackcalcError
 from ..core.version import __version__
 from ..iotools.atomic import OutputTransaction
 from ..iotools.casefile import default_case
@@ -113,9 +113,11 @@ def cmd_run(args, outputs: OutputTransaction) -> int:
              else None)
     with warnings.catch_warnings(record=True) as caught:  # the sweep has said them once
         warnings.simplefilter("always", PlausibilityWarning)
+        warnings.simplefilter("always", StickSlipWarning)  # said by the sweep: kept here
         _write_outputs(args, outputs, case, models, node_slip, outcome, bands)
     said = {str(w) for w in outcome.warnings}
-    print_warnings([w for w in caught if str(w.message) not in said], PlausibilityWarning)
+    print_warnings([w for w in caught if str(w.message) not in said
+                    and not issubclass(w.category, StickSlipWarning)], PlausibilityWarning)
     for out in outputs.commit():
         say(f"wrote {out}")
     return EXIT_SOME_FAILED if outcome.failures else 0
