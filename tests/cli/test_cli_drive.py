@@ -23,7 +23,8 @@ def test_run_of_a_locked_case_says_where_the_drive_limits(case_file, run_main):
     path = case_file([('wrap_angle = "180 deg"', 'wrap_angle = "180 deg"\ntensioner = "locked"')])
     code, out, err = run_main("run", path, "--model", "uniform,flexible")
     assert code == 0, err
-    assert "drive: locked tensioner, a = 0.5; pretension 2.5 kN per track" in out
+    assert ("drive: locked tensioner, a = 0.5 (the layout's estimate: 0.26 rear drive, 0.76 "
+            "front drive); pretension 2.5 kN per track") in out
     assert "drive: it never limits over these slips from a pretension of: uniform 6.31 kN" in out
     assert ("drive: the track slips on its drive wheel from slip 0.0178 (uniform), "
             "0.0236 (flexible)") in out

@@ -220,7 +220,8 @@ def test_drive_onsets_and_their_text(locked, locked_sweep):
         assert start == g.loc[g.drive_limited, "soil_slip"].min()
         assert start < g.loc[g.drive_limited, "slip"].min()
     lines = drive_text(locked, on)
-    assert lines[0] == "drive: locked tensioner, a = 0.5; pretension 2.5 kN per track"
+    assert lines[0] == ("drive: locked tensioner, a = 0.5 (the layout's estimate: 0.26 rear "
+                        "drive, 0.76 front drive); pretension 2.5 kN per track")
     assert lines[1].startswith("drive: it never limits over these slips from a pretension of: "
                                "uniform 6.31 kN")
     assert lines[2].startswith("drive: the track slips on its drive wheel from slip 0.0178 "

@@ -30,7 +30,12 @@ import warnings
 import numpy as np
 
 from ..core.errors import StickSlipWarning, TrackcalcError
-from ..equations.drive import belt_slip, friction_drive_limit, required_pretension
+from ..equations.drive import (
+    belt_slip,
+    friction_drive_limit,
+    required_pretension,
+    tight_share_estimate,
+)
 from .case import Case, Track
 
 __all__ = ["drive_tight_share", "drive_limit", "drive_columns", "with_belt_slip",
@@ -332,19 +337,31 @@ def drive_onsets(frame, case: Case | None = None):
 def drive_text(case: Case, onsets) -> list[str]:
     """What :func:`drive_onsets` says, as lines for the command line under its table.
 
+    For a locked tensioner the first line gives the case's tight share beside the
+    layout's estimates for a rear and a front drive
+    (:func:`~trackcalc.equations.drive.tight_share_estimate`).
+
     Examples
     --------
     >>> from trackcalc import default_case, sweep
     >>> case = default_case().replace(track__tensioner="locked")
-    >>> for line in drive_text(case, drive_onsets(sweep(case, "uniform"), case)):
-    ...     print(line)
-    drive: locked tensioner, a = 0.5; pretension 2.5 kN per track
+    >>> lines = drive_text(case, drive_onsets(sweep(case, "uniform"), case))
+    >>> print(lines[0].replace(" (", "\\n("))
+    drive: locked tensioner, a = 0.5
+    (the layout's estimate: 0.26 rear drive, 0.76 front drive); pretension 2.5 kN per track
+    >>> print(*lines[1:], sep="\\n")
     drive: it never limits over these slips from a pretension of: uniform 6.31 kN
     drive: the track slips on its drive wheel from slip 0.0178 (uniform)
     """
     tr = case.track
-    which = (f"locked tensioner, a = {tr.tight_share:g}" if tr.tensioner == "locked"
-             else "constant tensioner")
+    if tr.tensioner == "locked":  # the case's share beside the layout's estimates
+        rear, front = (float(tight_share_estimate(d, tr.wheel_spacing, tr.wheel_radius,
+                                                  tr.contact_length, tr.drive_friction,
+                                                  tr.wrap_angle)) for d in ("rear", "front"))
+        which = (f"locked tensioner, a = {tr.tight_share:g} (the layout's estimate: "
+                 f"{rear:.2f} rear drive, {front:.2f} front drive)")
+    else:
+        which = "constant tensioner"
     need = ", ".join(f"{m} {p / 1e3:.3g} kN" for m, p in zip(
         onsets["model"], onsets["required_pretension_N"], strict=True) if np.isfinite(p))
     lines = [f"drive: {which}; pretension {tr.pretension / 1e3:.3g} kN per track",
