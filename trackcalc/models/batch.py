@@ -33,8 +33,7 @@ from ..core.errors import InputError, PlausibilityWarning, SolverError
 from ..core.parameters import FLAT_MODELS, spec
 from ..equations.quadrature import graded_nodes, grading_levels
 from .case import Case, passes_cross_checks
-from .drive import with_belt_slip
-from .flat import flat_points
+from .flat import flat_points_belt_slip
 from .results import check_slip
 from .sweep import MODELS, result_columns, solve_model
 from .validity import carries_load, check_load_bearing
@@ -247,9 +246,8 @@ def _solve_flat(case: Case, model: str, names, values, slip, sinkage):
     by :func:`~trackcalc.models.flat.flat_points`, every (set, slip) point
     at once.  A set with a point the block cannot solve, or that sinks
     deeper than the wheel radius, is solved again by the serial loop, which
-    gives its error message (or its result); so is a set whose track slips on its
-    drive wheel at some slip (its soil's slip is one root per set,
-    :func:`~trackcalc.models.drive.with_belt_slip`).
+    gives its error message (or its result).  The belt's slip is found for every
+    point of a block at once (:func:`~trackcalc.models.flat.flat_points_belt_slip`).
     """
     keys = case_keys(names)
     n, m = values.shape[0], slip.size
@@ -285,18 +283,13 @@ def _solve_flat(case: Case, model: str, names, values, slip, sinkage):
         rows = np.array(block)
         stack = _stacked(case, arrays, rows, m)
         ip = np.tile(slip, rows.size)
-        try:
-            out, failed = flat_points(stack, model, ip, t, w)
+        try:  # with the belt's slip, every point's soil slip at once
+            out, failed = flat_points_belt_slip(stack, model, ip, t, w)
         except (InputError, SolverError):
             redo.extend(block)
             continue
         r = np.asarray(stack.track.wheel_radius)
-        # a set whose belt slips on its drive wheel somewhere: the serial loop finds its
-        # soil's slip (models.drive.with_belt_slip, one root per set)
-        limited = np.asarray(out["drive_limited"], dtype=bool)
-        out = with_belt_slip(stack, out, ip) if not limited.any() else {
-            **out, "soil_slip": ip, "belt_slip": np.zeros_like(ip)}
-        bad = (failed | limited | ~(out["max_sinkage"] < r)).reshape(rows.size, m).any(axis=1)
+        bad = (failed | ~(out["max_sinkage"] < r)).reshape(rows.size, m).any(axis=1)
         good = ~bad
         _store_block(columns, result_columns(stack, out, ip), rows, good, n, m)
         ok[rows[good]] = True

@@ -39,7 +39,8 @@ from ..equations.drive import (
 from .case import Case, Track
 
 __all__ = ["drive_tight_share", "drive_limit", "drive_columns", "with_belt_slip",
-           "soil_slip_at_force", "drive_onsets", "drive_text", "DRIVE_KEYS"]
+           "soil_slip_at_force", "unlimited_drive", "drive_onsets", "drive_text",
+           "DRIVE_KEYS"]
 
 #: The per-track results the drive adds to a model's (the sweep's columns
 #: ``drive_limit_N``, ``drive_utilisation``, ``required_pretension_N``, ``soil_slip``,
@@ -184,7 +185,7 @@ def soil_slip_at_force(case: Case, solve, force, lo, hi, thrust_lo=None):
     return x
 
 
-def _unlimited(case: Case) -> Case:
+def unlimited_drive(case: Case) -> Case:
     """The case with a drive that passes any thrust: its limit is inf.
 
     A constant tensioner, a pretension of 1 N and a friction of 1000, whose
@@ -258,7 +259,7 @@ def with_belt_slip(case: Case, r: dict, slip, solve=None) -> dict:
     # times the load) the capped solve's thrust stands for it
     F = np.array(r["soil_thrust"], dtype=float)
     try:
-        demand = solve(_unlimited(case), np.broadcast_to(i, shape)[limited])
+        demand = solve(unlimited_drive(case), np.broadcast_to(i, shape)[limited])
     except TrackcalcError:
         pass
     else:

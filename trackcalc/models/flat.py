@@ -22,6 +22,7 @@ from ..equations.contact import (
     ContactForces,
     integrate_contact_stresses,
 )
+from ..equations.drive import belt_slip
 from ..equations.pressure import (
     centre_of_pressure,
     linear_contact,
@@ -34,11 +35,12 @@ from ..equations.quadrature import graded_nodes, grading_levels
 from ..equations.resistance import compaction_resistance, compaction_resistance_derivative
 from ..equations.soil import bekker_sinkage, bekker_sinkage_derivative
 from .case import Case
-from .drive import drive_limit
+from .drive import DRIVE_KEYS, drive_columns, drive_limit, unlimited_drive
 from .results import check_slip, internal_terms, track_result
 from .validity import check_load_bearing, check_sinkage
 
-__all__ = ["uniform_track", "trapezoidal_track", "flat_nodes", "linear_nodes", "flat_points"]
+__all__ = ["uniform_track", "trapezoidal_track", "flat_nodes", "linear_nodes", "flat_points",
+           "flat_points_belt_slip"]
 
 
 def _node_axis(value, k=1):
@@ -401,6 +403,88 @@ def flat_points(case: Case, model: str, slip, t, w):
         xcp = np.broadcast_to(0.5 * np.asarray(case.track.contact_length, dtype=float), i.shape)
         return _linear_state(case, i, xcp, t, w), np.zeros(i.shape, dtype=bool)
     return _trapezoid_state(case, i, t, w, strict=False)
+
+
+def flat_points_belt_slip(case: Case, model: str, slip, t, w):
+    """:func:`flat_points` with the belt's slip, every point at once.
+
+    As :func:`~trackcalc.models.drive.with_belt_slip` for one case, but each
+    point (a set of a batch at one of its slips) has its own case values, so its
+    own soil slip: the root of ``F_s(i_s) = F_max`` is found for all the points
+    above their limit together, by the Illinois method (regula falsi that halves
+    the kept end's value), bracketed by 0 and the wheel's slip, to 1e-14 in slip,
+    on the side where the thrust reaches the limit.  No warning is given (a batch
+    passes none on; the case's own sweep says the stick-slip).
+
+    Returns
+    -------
+    out, failed : as :func:`flat_points`, ``out`` with ``soil_slip`` and
+        ``belt_slip``
+    """
+    i = np.asarray(slip, dtype=float)
+    out, failed = flat_points(case, model, i, t, w)
+    out = dict(out)
+    out["soil_slip"] = i.copy()
+    out["belt_slip"] = np.zeros(i.shape)
+    limited = np.asarray(out["drive_limited"], dtype=bool) & ~failed
+    if not limited.any():
+        return out, failed
+    idx = np.flatnonzero(limited)
+    sub = _at(case, idx)
+    tr = sub.track
+    il = i[idx]
+    static = np.broadcast_to(np.asarray(drive_limit(tr), dtype=float), il.shape)
+    force = static
+    if tr.drive_friction_kinetic is not None:
+        mu_k = np.minimum(tr.drive_friction_kinetic, tr.drive_friction)
+        force = np.broadcast_to(np.asarray(drive_limit(tr, mu_k), dtype=float), il.shape)
+    capped = np.asarray(out["soil_thrust"], dtype=float)[idx]
+    demand, bad = flat_points(unlimited_drive(sub), model, il, t, w)
+    F = np.where(bad, capped, np.maximum(np.asarray(demand["soil_thrust"], dtype=float), capped))
+    thrust = np.asarray(out["soil_thrust"], dtype=float).copy()
+    thrust[idx] = F
+    out["soil_thrust"] = thrust
+    for key, value in drive_columns(sub, F).items():
+        column = np.array(out[key], dtype=float)
+        column[idx] = value
+        out[key] = column
+
+    def excess(s):
+        return np.asarray(flat_points(sub, model, s, t, w)[0]["soil_thrust"], dtype=float) \
+            - force
+
+    a, b = np.zeros(il.shape), il.copy()
+    fa, fb = excess(a), capped - force
+    done = fa >= 0.0  # already at zero slip (no pretension): the soil's slip is 0
+    b = np.where(done, 0.0, b)
+    for _ in range(200):
+        active = ~done & (b - a > 1e-14)
+        if not active.any():
+            break
+        with np.errstate(divide="ignore", invalid="ignore"):
+            c = b - fb * (b - a) / (fb - fa)
+        mid = 0.5 * (a + b)
+        c = np.where(np.isfinite(c) & (c > a) & (c < b), c, mid)
+        fc = excess(np.where(active, c, b))
+        up = active & (fc >= 0.0)  # c is the new upper end; halve the kept lower end's value
+        low = active & ~up
+        fa = np.where(up, 0.5 * fa, np.where(low, fc, fa))
+        a = np.where(low, c, a)
+        fb = np.where(low, 0.5 * fb, np.where(up, fc, fb))
+        b = np.where(up, c, b)
+    i_s = b
+    state, sfail = flat_points(sub, model, i_s, t, w)
+    for key, value in state.items():
+        if key in DRIVE_KEYS or key not in out:
+            continue
+        column = np.array(out[key])
+        column[idx] = value
+        out[key] = column
+    out["soil_slip"][idx] = i_s
+    out["belt_slip"][idx] = belt_slip(il, np.minimum(i_s, il))
+    failed = failed.copy()
+    failed[idx] |= sfail
+    return out, failed
 
 
 def trapezoidal_track(case: Case, slip):
