@@ -113,8 +113,9 @@ def drive_columns(case: Case, soil_thrust) -> dict:
         use = np.where(limit > 0, F / np.where(limit > 0, limit, 1.0),
                        np.where(F > 0, np.inf, 0.0))
     finite = np.isfinite(F)  # a solve that failed (NaN, inf) keeps its value here
-    need = required_pretension(np.where(finite, np.maximum(F, 0.0), 0.0), tr.drive_friction,
-                               tr.wrap_angle, drive_tight_share(tr))
+    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):  # mu ~ 1e-300: inf
+        need = required_pretension(np.where(finite, np.maximum(F, 0.0), 0.0),
+                                   tr.drive_friction, tr.wrap_angle, drive_tight_share(tr))
     need = np.where(finite, need, np.abs(F))
     return {"drive_limit": np.array(limit), "drive_utilisation": use,
             "required_pretension": np.broadcast_to(need, F.shape).copy()}
