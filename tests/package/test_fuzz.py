@@ -138,7 +138,12 @@ def _results_wrong(case, df):
         filled = numbers.loc[:, ~numbers.isna().all()]
         if not set(trackcalc.RESULT_COLUMNS[1:]) <= set(filled.columns):
             return f"{model}: result columns missing"
-        bad = [c for c in filled if not np.isfinite(filled[c]).all()]
+        # +inf in the drive's columns is meant: drive_limit_N where e^(mu theta) overflows (a
+        # drive that passes any thrust), drive_utilisation and required_pretension_N where
+        # a friction of ~1e-300 passes no thrust (no pretension is enough)
+        drive = ("drive_limit_N", "drive_utilisation", "required_pretension_N")
+        bad = [c for c in filled if not (np.isfinite(filled[c]) | (
+            (c in drive) & (filled[c] == np.inf))).all()]
         if bad:
             return f"{model}: NaN or inf in {bad}"
         if not (rows["max_sinkage_m"] < case.track.wheel_radius).all():

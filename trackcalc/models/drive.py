@@ -109,14 +109,14 @@ def drive_columns(case: Case, soil_thrust) -> dict:
     tr = case.track
     F = np.asarray(soil_thrust, dtype=float)
     limit = np.broadcast_to(np.asarray(drive_limit(tr), dtype=float), F.shape)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
         use = np.where(limit > 0, F / np.where(limit > 0, limit, 1.0),
                        np.where(F > 0, np.inf, 0.0))
     finite = np.isfinite(F)  # a solve that failed (NaN, inf) keeps its value here
     with np.errstate(over="ignore", divide="ignore", invalid="ignore"):  # mu ~ 1e-300: inf
         need = required_pretension(np.where(finite, np.maximum(F, 0.0), 0.0),
                                    tr.drive_friction, tr.wrap_angle, drive_tight_share(tr))
-    need = np.where(finite, need, np.abs(F))
+    need = np.where(finite, np.where(F > 0, need, 0.0), np.abs(F))  # no thrust: none needed
     return {"drive_limit": np.array(limit), "drive_utilisation": use,
             "required_pretension": np.broadcast_to(need, F.shape).copy()}
 
