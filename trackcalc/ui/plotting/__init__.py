@@ -61,7 +61,14 @@ from .field import (
     plot_traction_comparison,
     plot_traction_residuals,
 )
-from .performance import PERFORMANCE_QUANTITIES, performance_data, plot_performance
+from .performance import (
+    BELT_SLIP_LABEL,
+    PERFORMANCE_QUANTITIES,
+    belt_slip_runs,
+    performance_data,
+    plot_performance,
+    shade_belt_slip,
+)
 from .sensitivity import SENSITIVITY_COLOURS, plot_sobol, plot_tornado
 from .shape import (
     SHAPE_VIEWS,
@@ -82,6 +89,9 @@ __all__ = [
     "PERFORMANCE_QUANTITIES",
     "performance_data",
     "plot_performance",
+    "BELT_SLIP_LABEL",
+    "belt_slip_runs",
+    "shade_belt_slip",
     "CONTACT_QUANTITIES",
     "contact_line_data",
     "pressure_line_data",

@@ -1,6 +1,9 @@
 """The performance against slip, in four panels (the curves of sections 4.5–4.8).
 
-Tractive effort, motion resistance, drawbar pull and efficiency of a sweep.
+Tractive effort, motion resistance, drawbar pull and efficiency of a sweep,
+and, shaded over every panel, the slips at which the belt slips on the drive
+wheel (the sweep's ``belt_slip`` > 0: the friction drive limits and the soil
+works at a lower slip, ``soil_slip``).
 """
 
 from __future__ import annotations
@@ -10,7 +13,8 @@ import numpy as np
 
 from .style import SLIP_LABEL, legend_title, model_colours
 
-__all__ = ["PERFORMANCE_QUANTITIES", "performance_data", "plot_performance"]
+__all__ = ["PERFORMANCE_QUANTITIES", "BELT_SLIP_LABEL", "performance_data", "belt_slip_runs",
+           "shade_belt_slip", "plot_performance"]
 
 
 #: The four panels of :func:`plot_performance`, in order: sweep column ->
@@ -21,6 +25,10 @@ PERFORMANCE_QUANTITIES = {
     "drawbar_pull_N": ("Drawbar pull $F_h$", "kN", 1e-3),
     "tractive_efficiency": (r"Tractive efficiency $\eta$", "%", 1e2),
 }
+
+
+#: The legend entry of the shaded band where the belt slips on the drive wheel.
+BELT_SLIP_LABEL = "belt slips on the drive wheel"
 
 
 def performance_data(df, model: str, quantity: str):
@@ -62,7 +70,87 @@ def performance_data(df, model: str, quantity: str):
             rows[quantity].to_numpy(dtype=float) * factor)
 
 
-def plot_performance(df, axes=None):
+def belt_slip_runs(df, model: str) -> list:
+    """The runs of consecutive slips of a model at which the belt slips on the drive wheel.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        result of :func:`trackcalc.sweep`; without a ``belt_slip`` column
+        there are no runs [-]
+    model : str
+        a model name of ``df["model"]`` [-]
+
+    Returns
+    -------
+    list of (float, float)
+        ``(first, last)`` slip [%] of each run of the sweep's rows, in the
+        sweep's order, with ``belt_slip`` > 0 (the band spans exactly those
+        slips: where the belt starts to slip between two rows is not
+        interpolated) [-]
+
+    Examples
+    --------
+    >>> import pandas as pd
+    >>> df = pd.DataFrame({"model": "uniform", "slip": [0.0, 0.1, 0.2, 0.3],
+    ...                    "belt_slip": [0.0, 0.0, 0.05, 0.12]})
+    >>> belt_slip_runs(df, "uniform")
+    [(20.0, 30.0)]
+    """
+    if "belt_slip" not in df:
+        return []
+    rows = df[df["model"] == model]
+    x = rows["slip"].to_numpy(dtype=float) * 100.0
+    on = rows["belt_slip"].to_numpy(dtype=float) > 0.0
+    runs, start = [], None
+    for k, flag in enumerate(on):
+        if flag and start is None:
+            start = k
+        if start is not None and (not flag or k == len(on) - 1):
+            end = k if flag else k - 1
+            runs.append((float(x[start]), float(x[end])))
+            start = None
+    return runs
+
+
+def shade_belt_slip(axes, df, colours=None, previous=()):
+    """Shade, on every panel, the slips at which the belt slips on the drive wheel.
+
+    Parameters
+    ----------
+    axes : array_like of Axes
+        the panels to shade [-]
+    df : pandas.DataFrame
+        the sweep (its ``belt_slip`` column) [-]
+    colours : dict, optional
+        ``{model: colour}``; default :func:`~.style.model_colours` [-]
+    previous : sequence of Patch, optional
+        the bands of an earlier call, removed first (an explorer's update) [-]
+
+    Returns
+    -------
+    list of Patch
+        the bands drawn (:func:`belt_slip_runs` of each model, on each panel);
+        the first of each model carries the legend label
+        :data:`BELT_SLIP_LABEL` (with the model's name if the sweep has more
+        than one) [-]
+    """
+    for patch in previous:
+        patch.remove()
+    models = list(dict.fromkeys(df["model"]))
+    colours = model_colours(models) if colours is None else colours
+    out = []
+    for model in models:
+        label = BELT_SLIP_LABEL if len(models) == 1 else f"{BELT_SLIP_LABEL} ({model})"
+        for lo, hi in belt_slip_runs(df, model):
+            for ax in np.asarray(axes, dtype=object).flat:
+                out.append(ax.axvspan(lo, hi, color=colours[model], alpha=0.13, lw=0,
+                                      zorder=0, label=label))
+                label = "_nolegend_"
+    return out
+
+
+def plot_performance(df, axes=None, belt_slip=True):
     """Tractive effort, motion resistance, drawbar pull and efficiency against slip.
 
     Parameters
@@ -83,6 +171,10 @@ def plot_performance(df, axes=None):
         ``{(model, quantity): Line2D}``, quantity a key of
         :data:`PERFORMANCE_QUANTITIES`; x is slip [%], y the quantity in kN
         (forces) or % (efficiency) [-]
+
+    The figure's ``belt_slip_bands`` are the shaded bands of
+    :func:`shade_belt_slip` (where the belt slips on the drive wheel); none
+    with ``belt_slip=False`` (an explorer that shades them itself).
 
     Raises
     ------
@@ -129,5 +221,6 @@ def plot_performance(df, axes=None):
             top.tick_params(labelbottom=False)
         else:
             top.set_xlabel(SLIP_LABEL)
+    fig.belt_slip_bands = shade_belt_slip(axes, df, colours) if belt_slip else []
     axes.flat[0].legend(title=legend_title(models))
     return fig, axes, lines
