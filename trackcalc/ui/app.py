@@ -105,19 +105,21 @@ def explorer_options(models) -> dict:
         ``extra`` and ``panels`` for :class:`ModelExplorer`, as notebooks 02
         to 04 use them: the flat models get the pressure panel; the rigid or
         flexible track adds the tilt and sinkage controls and the drawing of
-        the track, and the flexible one its exit-angle ratio
+        the track, and the flexible one its exit-angle ratio; every set has
+        the drive's tensioner and tight share (notebook 07)
 
     Examples
     --------
     >>> explorer_options(["uniform", "trapezoidal"])
-    {'extra': (), 'panels': ('pressure',)}
+    {'extra': ('tensioner', 'tight_share'), 'panels': ('pressure',)}
     >>> explorer_options(["uniform", "flexible"])["extra"]
-    ('exit_ratio', 'tilt', 'sinkage')
+    ('exit_ratio', 'tilt', 'sinkage', 'tensioner', 'tight_share')
     """
+    drive = ("tensioner", "tight_share")
     if not any(m in WHEELED_MODELS for m in models):
-        return {"extra": (), "panels": ("pressure",)}
+        return {"extra": drive, "panels": ("pressure",)}
     extra = (("exit_ratio",) if "flexible" in models else ()) + ("tilt", "sinkage")
-    return {"extra": extra, "panels": ("shape", "pressure")}
+    return {"extra": extra + drive, "panels": ("shape", "pressure")}
 
 
 def read_case_upload(name: str, content) -> tuple[Case, float | None]:

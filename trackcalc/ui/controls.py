@@ -3,7 +3,8 @@
 :class:`ValueSlider` is a slider and a box for a number on one value the browser's
 rounding cannot change; :class:`SliderSpec` and :class:`ChoiceSpec` describe a slider
 or a set of toggle buttons on a case key, labelled from the parameter registry, and
-:data:`SLIDERS`, :data:`EXTRA_SLIDERS`, :data:`CHOICES` (with :func:`case_sliders`)
+:data:`SLIDERS`, :data:`EXTRA_SLIDERS`, :data:`DRIVE_SLIDERS`, :data:`CHOICES` (with
+:func:`case_sliders`)
 are the track-model explorer's; :func:`button` and :func:`label_width` make buttons
 and label widths the browser tests rely on; :data:`MIME_XLSX` and :data:`MIME_TOML`
 are the media types of the exports' download links.
@@ -18,11 +19,12 @@ from decimal import Decimal
 import ipywidgets as widgets
 
 from ..core.errors import InputError
-from ..core.parameters import EXIT_RULES, SINKAGE_MODES, parameter
+from ..core.parameters import EXIT_RULES, SINKAGE_MODES, TENSIONERS, parameter
 from ..core.units import decimal_point, parse_number
 
 __all__ = ["ValueSlider", "to_si", "from_browser", "SliderSpec", "ChoiceSpec", "SLIDERS",
-           "SOIL_SHEAR_SLIDERS", "SPEED_SLIDER", "case_sliders", "EXTRA_SLIDERS", "CHOICES",
+           "SOIL_SHEAR_SLIDERS", "SPEED_SLIDER", "case_sliders", "EXTRA_SLIDERS", "DRIVE_SLIDERS",
+           "CHOICES",
            "EXTRA_CONTROLS", "button", "label_width", "MIME_XLSX", "MIME_TOML"]
 
 
@@ -287,13 +289,19 @@ class SliderSpec:
 
 @dataclass(frozen=True)
 class ChoiceSpec:
-    """One set of toggle buttons of ``ModelExplorer``: a case key with named values."""
+    """One set of toggle buttons of ``ModelExplorer``: a case key with named values.
+
+    ``dropdown``: a dropdown list instead of the buttons; ``group`` the
+    heading it is shown under (``"wheeled"``: the rigid and flexible track's,
+    ``"drive"``: the drive's)."""
 
     name: str
     table: str
     key: str
     label: str
     options: tuple[str, ...]
+    dropdown: bool = False
+    group: str = "wheeled"
 
     def value(self, case) -> str:
         """The case's value."""
@@ -395,16 +403,29 @@ EXTRA_SLIDERS = (
     _slider("track", "okello_C", 0.01, ".2f", lambda v: 0.0, lambda v: 1.0),
 )
 
-#: Optional toggle buttons (``extra=``).
+#: Optional sliders of the friction drive (``extra=``), shown under "Drive" with the
+#: tensioner's dropdown; the tight share acts only with ``tensioner = "locked"`` and its
+#: slider is disabled otherwise.
+DRIVE_SLIDERS = (
+    _slider("track", "tight_share", 0.01, ".2f", lambda v: 0.01, lambda v: 0.99),
+    _slider("track", "drive_friction", 0.01, ".2f",
+            lambda v: 0.05, lambda v: max(1.0, 2.0 * v)),
+    _slider("track", "wrap_angle", 1.0, ".0f", lambda v: 30.0, lambda v: 360.0),
+)
+
+#: Optional toggle buttons and dropdowns (``extra=``).
 CHOICES = (
     ChoiceSpec("sinkage", "track", "sinkage", parameter("track", "sinkage").label,
                SINKAGE_MODES),
     ChoiceSpec("exit_rule", "track", "exit_rule", parameter("track", "exit_rule").label,
                EXIT_RULES),
+    ChoiceSpec("tensioner", "track", "tensioner", parameter("track", "tensioner").label,
+               TENSIONERS, dropdown=True, group="drive"),
 )
 
 #: Names accepted by ``ModelExplorer(extra=...)``.
-EXTRA_CONTROLS = tuple(s.name for s in EXTRA_SLIDERS) + tuple(c.name for c in CHOICES)
+EXTRA_CONTROLS = (tuple(s.name for s in EXTRA_SLIDERS) + tuple(s.name for s in DRIVE_SLIDERS)
+                  + tuple(c.name for c in CHOICES))
 
 
 def button(description: str, css_class: str, tooltip: str, icon: str = "",

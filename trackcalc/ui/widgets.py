@@ -44,6 +44,7 @@ from ..reports.workbook import EXPLORER_MARK, write_workbook
 from .canvas import LiveFigure, follow_lines, live_canvas_available, use_interactive_backend
 from .controls import (
     CHOICES,
+    DRIVE_SLIDERS,
     EXTRA_CONTROLS,
     EXTRA_SLIDERS,
     MIME_XLSX,
@@ -68,12 +69,13 @@ from .plotting import (
     plot_contact_distribution,
     plot_performance,
     set_pressure_limits,
+    shade_belt_slip,
     track_shape_data,
     update_track_shape,
 )
 
 __all__ = ["SliderSpec", "ChoiceSpec", "SLIDERS", "SOIL_SHEAR_SLIDERS", "SPEED_SLIDER",
-           "case_sliders", "EXTRA_SLIDERS", "CHOICES", "EXTRA_CONTROLS",
+           "case_sliders", "EXTRA_SLIDERS", "DRIVE_SLIDERS", "CHOICES", "EXTRA_CONTROLS",
            "PANELS", "ModelExplorer", "ValueSlider", "use_interactive_backend",
            "live_canvas_available"]
 
@@ -270,7 +272,8 @@ class ModelExplorer(Explorer):
         self.results = sweep(case, self.models, self.slip)
 
         self._base_specs = case_sliders(case)
-        self._specs = self._base_specs + [s for s in EXTRA_SLIDERS if s.name in self.extra]
+        self._specs = self._base_specs + [s for s in (*EXTRA_SLIDERS, *DRIVE_SLIDERS)
+                                          if s.name in self.extra]
         self._choice_specs = [c for c in CHOICES if c.name in self.extra]
         widths = {id(s): label_width([t.description for t in group])
                   for group in self._columns() for s in group}
@@ -293,11 +296,18 @@ class ModelExplorer(Explorer):
             self.controls["tilt"].disabled = self.tilt_auto.value
         self.choices = {}
         for c in self._choice_specs:
-            self.choices[c.name] = widgets.ToggleButtons(
-                options=c.options, value=c.value(case), description=c.label,
-                tooltip=_tooltip(c.table, c.key, c.label),
-                style={"button_width": "8.5em", "description_width": "initial"})
+            if c.dropdown:
+                self.choices[c.name] = widgets.Dropdown(
+                    options=c.options, value=c.value(case), description=c.label,
+                    tooltip=_tooltip(c.table, c.key, c.label),
+                    style={"description_width": "initial"})
+            else:
+                self.choices[c.name] = widgets.ToggleButtons(
+                    options=c.options, value=c.value(case), description=c.label,
+                    tooltip=_tooltip(c.table, c.key, c.label),
+                    style={"button_width": "8.5em", "description_width": "initial"})
             self.choices[c.name].add_class(f"trackcalc-choice-{c.name}")
+        self._enable_tight_share()
         s_lo, s_hi = 100.0 * float(self.slip.min()), 100.0 * float(self.slip.max())
         panel_words = {("pressure",): "the pressure plot", ("shear",): "the shear plot",
                        ("shape",): "the track drawing"}
@@ -457,6 +467,8 @@ class ModelExplorer(Explorer):
         self._panels_failed = self._update_failed = False
         for (model, quantity), line in self.lines.items():
             line.set_ydata(performance_data(results, model, quantity)[1])
+        self.belt_slip_bands = shade_belt_slip(self.axes, results, self._colours,
+                                               self.belt_slip_bands)
         for ax in self.axes.flat:
             follow_lines(ax, ax.get_lines())
         self._set_panels(panels)
@@ -566,7 +578,9 @@ class ModelExplorer(Explorer):
         top_left = perf.figure.add_subplot(gs[0, 0])
         perf_axes = [top_left] + [perf.figure.add_subplot(gs[r, c], sharex=top_left)
                                   for r, c in ((0, 1), (1, 0), (1, 1))]
-        _, self.axes, self.lines = plot_performance(self.results, axes=perf_axes)
+        fig, self.axes, self.lines = plot_performance(self.results, axes=perf_axes)
+        self.belt_slip_bands = fig.belt_slip_bands
+        self._colours = {m: line.get_color() for (m, _q), line in self.lines.items()}
         for ax in self.axes.flat:  # the long labels fit the panels' height
             ax.yaxis.label.set_fontsize(9)
             ax.xaxis.label.set_fontsize(9)
@@ -732,7 +746,15 @@ class ModelExplorer(Explorer):
                                  "</span><br>" + self.status.value)
         self._request("update", from_browser)
 
+    def _enable_tight_share(self) -> None:
+        """The tight share acts only with a locked tensioner: its slider is disabled else."""
+        if "tight_share" in self.controls:
+            tensioner = (self.choices["tensioner"].value if "tensioner" in self.choices
+                         else self.base_case.track.tensioner)
+            self.controls["tight_share"].disabled = tensioner != "locked"
+
     def _on_choice(self, change) -> None:
+        self._enable_tight_share()
         if not getattr(self, "_holding", False):
             self._request("update", from_browser(change))
 
@@ -748,10 +770,7 @@ class ModelExplorer(Explorer):
             f"{label} {a} → {b}{unit}" for _key, label, a, b, unit in moved))
         summary = performance_text(performance_summary(df))  # at 20 % slip, and the peak
         text = f"✓ {html.escape(what)}. {html.escape(summary[:1].upper() + summary[1:])}."
-        limited = df[df["drive_limited"]]
-        if not limited.empty:
-            text += (f" The friction drive limits the tractive effort above "
-                     f"{100 * limited['slip'].min():.1f} % slip (raise the pretension).")
+        text += drive_status(df, self.case)
         if "vertical_residual_N" in df:
             residual = df["vertical_residual_N"].abs().max()
             if residual > 1e-6 * self.case.vehicle.weight:
@@ -786,18 +805,26 @@ class ModelExplorer(Explorer):
         for k, specs in enumerate(self._columns()):
             items = []
             for title, table in _GROUPS:
-                group = [s for s in specs if s.table == table and s not in EXTRA_SLIDERS]
+                group = [s for s in specs if s.table == table and s not in EXTRA_SLIDERS
+                         and s not in DRIVE_SLIDERS]
                 if group:
                     items.append(widgets.HTML(f"<b>{title}</b>"))
                     items += [self.controls[s.name].widget for s in group]
+            drive = [s for s in specs if s in DRIVE_SLIDERS]
+            drive_choices = [c for c in self._choice_specs if c.group == "drive"]
+            if k == 1 and (drive or drive_choices):
+                items.append(widgets.HTML("<b>Drive</b>"))
+                items += [self.choices[c.name] for c in drive_choices]
+                items += [self.controls[s.name].widget for s in drive]
             extra = [s for s in specs if s in EXTRA_SLIDERS]
-            if k == 1 and (extra or self._choice_specs):
+            wheeled_choices = [c for c in self._choice_specs if c.group == "wheeled"]
+            if k == 1 and (extra or wheeled_choices):
                 items.append(widgets.HTML("<b>Rigid and flexible track</b>"))
                 for spec in extra:
                     row = self.controls[spec.name].widget
                     items.append(widgets.HBox([row, self.tilt_auto]) if spec.name == "tilt"
                                  else row)
-                items += [self.choices[c.name] for c in self._choice_specs]
+                items += [self.choices[c.name] for c in wheeled_choices]
             columns.append(widgets.VBox(items))
         columns[0].layout.margin = "0 2em 0 0"
         controls = widgets.HBox(columns, layout=widgets.Layout(flex_flow="row wrap"))
@@ -810,6 +837,38 @@ class ModelExplorer(Explorer):
                                                             align_items="flex-start"))
         return widgets.VBox([controls, buttons, self.status, self.export_status, self.note,
                              figures, self.progress])
+
+
+def drive_status(df, case) -> str:
+    """The status line's sentence on the drive: from which slip the belt slips on the drive
+    wheel, the soil's slip there and the pretension the drive needs; empty where it does
+    not limit.
+
+    Examples
+    --------
+    >>> import trackcalc
+    >>> case = trackcalc.default_case().replace(track__tensioner="locked")
+    >>> print(drive_status(trackcalc.sweep(case, "uniform", [0.01, 0.1, 0.3]), case))
+    ... # doctest: +NORMALIZE_WHITESPACE
+     The belt slips on the drive wheel from 10.0 % slip (uniform): the friction drive of the
+     locked tensioner passes 3.28 kN per track, the soil works at 1.8 % slip and the belt
+     takes the rest (7.6 % at 10 %). The drive would pass the thrust at every slip shown
+     with a pretension of 5.1 kN per track.
+    """
+    limited = df[df["drive_limited"]]
+    if limited.empty:
+        return ""
+    first = limited.loc[limited["slip"].idxmin()]
+    nt = case.vehicle.tracks
+    text = (f" The belt slips on the drive wheel from {100 * first['slip']:.1f} % slip "
+            f"({first['model']}): the friction drive of the {case.track.tensioner} tensioner "
+            f"passes {first['drive_limit_N'] / nt / 1e3:.2f} kN per track, the soil works at "
+            f"{100 * first['soil_slip']:.1f} % slip and the belt takes the rest "
+            f"({100 * first['belt_slip']:.1f} % at {100 * first['slip']:.0f} %).")
+    need = float(df["required_pretension_N"].max())
+    text += (f" The drive would pass the thrust at every slip shown with a pretension of "
+             f"{need / 1e3:.1f} kN per track.")
+    return text
 
 
 def _check_names(what: str, names, valid) -> None:

@@ -24,7 +24,10 @@ __all__ = [
     "xl_tan_deg", "xl_shear_choice", "xl_track_load", "xl_uniform_pressure",
     "xl_bekker_modulus", "xl_bekker_sinkage", "xl_bekker_pressure",
     "xl_compaction_resistance", "xl_friction_limit", "xl_shear_length_ratio",
-    "xl_shear_factor", "xl_friction_drive_limit", "xl_tractive_effort", "xl_drive_limited",
+    "xl_shear_factor", "xl_belt_friction_factor", "xl_tensioner_share",
+    "xl_tensioner_drive_limit", "xl_slipping_friction", "xl_drive_utilisation",
+    "xl_required_pretension", "xl_soil_slip_start", "xl_soil_slip_newton_step",
+    "xl_soil_slip", "xl_belt_slip", "xl_tractive_effort", "xl_drive_limited",
     "xl_wong_internal_resistance", "xl_internal_resistance", "xl_drawbar_pull",
     "xl_tractive_efficiency", "xl_shear_displacement", "xl_shear_stress",
     "xl_thrust_component", "xl_vertical_component", "xl_resistance_component",
@@ -116,14 +119,88 @@ def xl_shear_factor(x):
 # drive, losses and performance
 
 
-def xl_friction_drive_limit(pretension, friction, wrap_angle):
-    """Friction-drive limit T_0 (exp(mu theta_w) - 1), the wrap angle in degrees (4.32, D3)."""
-    return f"{pretension}*(EXP({friction}*RADIANS({wrap_angle}))-1)"
+def xl_belt_friction_factor(friction, wrap_angle):
+    """Euler–Eytelwein's ratio E = exp(mu theta_w) of the tight to the slack side, theta_w in
+    degrees (eq. 4.32, D3)."""
+    return f"EXP({friction}*RADIANS({wrap_angle}))"
 
 
-def xl_tractive_effort(thrust, limit):
-    """Tractive effort F_t = MIN(F_s, F_max) (D8, eq. 4.32)."""
-    return f"MIN({thrust},{limit})"
+def xl_tensioner_share(tensioner, tight_share):
+    """The loop's share a at the tight side's tension: ``tight_share`` for a ``locked``
+    tensioner, 0 for a ``constant`` one (docs/model.md, section 3.8)."""
+    return f'IF({tensioner}="locked",{tight_share},0)'
+
+
+def xl_tensioner_drive_limit(tensioner, pretension, factor, share):
+    """Friction-drive limit of the tensioner: constant T_0 (E - 1) (eq. 4.32 corrected, D3),
+    locked T_0 (E - 1)/(1 + a (E - 1)) (docs/model.md, section 3.8).
+
+    ``share`` is the tight share a of a locked tensioner (the IF picks the branch).
+
+    >>> xl_tensioner_drive_limit("in_tensioner", "in_pretension", "uf_E", "in_tight_share")
+    'IF(in_tensioner="locked",(in_pretension*(uf_E-1))/(1+(in_tight_share*(uf_E-1))),\
+in_pretension*(uf_E-1))'
+    """
+    return (f'IF({tensioner}="locked",({pretension}*({factor}-1))/(1+({share}*({factor}-1))),'
+            f"{pretension}*({factor}-1))")
+
+
+def xl_slipping_friction(kinetic_friction, friction):
+    """The drive's friction once the belt slips: ``[track] drive_friction_kinetic`` where its
+    cell holds a number, else the (static) ``drive_friction``."""
+    return f"IF(ISNUMBER({kinetic_friction}),{kinetic_friction},{friction})"
+
+
+def xl_drive_utilisation(thrust, limit):
+    """Drive utilisation F_s/F_max, the soil thrust demanded over the drive limit (> 1: the
+    belt slips); 0 for no thrust, a large number in place of an infinite one at F_max = 0."""
+    return f"IF({thrust}<=0,0,IF({limit}>0,{thrust}/{limit},1E+300))"
+
+
+def xl_required_pretension(force, factor, share):
+    """Pretension at which the drive just passes a force, T_0 = F (1/(E - 1) + a)
+    (eq. 4.32 inverted, docs/model.md, section 3.8)."""
+    return f"{force}*((1/({factor}-1))+{share})"
+
+
+def _xl_shear_factor_slope(x):
+    """d/dx of the mean shear factor, (1 - (1 + x) exp(-x))/x^2; its Taylor series (to
+    x^6) below x = 0.05 and 1/2 at x = 0."""
+    return (f"IF({x}<0.05,1/2-{x}*(1/3-{x}*(1/8-{x}*(1/30-{x}*(1/144-{x}*(1/840-{x}/5760))))),"
+            f"(1-((1+{x})*EXP(-{x})))/({x}^2))")
+
+
+def xl_soil_slip_start(target):
+    """Start of the Newton chain for the mean shear factor S(x) = t: x_0 = MAX(2t, t/(1-t)),
+    to the left of the root (S(x) <= x/2 and S(t/(1-t)) <= t), so that the steps on the
+    concave, rising S climb to it without overshooting."""
+    return f"MAX(2*{target},{target}/(1-{target}))"
+
+
+def xl_soil_slip_newton_step(x, target):
+    """One Newton step x - (S(x) - t)/S'(x) for the x = i_s L/K at which the uniform track's
+    mean shear factor S (eq. 4.9, D2) equals t = F_t/F_lim."""
+    return f"{x}-(({xl_shear_factor(x)})-{target})/({_xl_shear_factor_slope(x)})"
+
+
+def xl_soil_slip(thrust, limit, x, K, length, slip):
+    """Soil slip: i where the drive passes the soil's thrust, else i_s = x K/L from the Newton
+    chain (the slip at which the soil's thrust is what the slipping drive passes)."""
+    return f"IF({thrust}>{limit},({x}*{K})/{length},{slip})"
+
+
+def xl_belt_slip(slip, soil_slip):
+    """Belt slip on the drive wheel s_b = 1 - (1 - i)/(1 - i_s) = (i - i_s)/(1 - i_s);
+    0 at i_s = 1."""
+    return f"IF({soil_slip}<1,({slip}-{soil_slip})/(1-{soil_slip}),0)"
+
+
+def xl_tractive_effort(thrust, limit, slipping=None):
+    """Tractive effort F_t = MIN(F_s, F_max) (D8, eq. 4.32); with ``slipping`` (what the
+    drive passes once the belt slips: the kinetic limit) IF(F_s > F_max, slipping, F_s)."""
+    if slipping is None:
+        return f"MIN({thrust},{limit})"
+    return f"IF({thrust}>{limit},{slipping},{thrust})"
 
 
 def xl_drive_limited(thrust, limit):

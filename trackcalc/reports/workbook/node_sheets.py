@@ -38,10 +38,10 @@ from .formulas import (
     xl_bekker_modulus,
     xl_bekker_pressure,
     xl_bekker_sinkage,
+    xl_belt_friction_factor,
     xl_centre_of_pressure,
     xl_compaction_resistance,
     xl_end_pressure,
-    xl_friction_drive_limit,
     xl_linear_pressure,
     xl_loaded_length,
     xl_loaded_start,
@@ -50,6 +50,7 @@ from .formulas import (
     xl_shear_stress,
     xl_start_pressure,
     xl_tan_deg,
+    xl_tensioner_drive_limit,
     xl_thrust_component,
     xl_tilt,
     xl_track_load,
@@ -260,11 +261,36 @@ def _common_items(case, pre, slip, F_fix):
              note="eq. 2.11 ([track] shear = soil)" if soil_shear else "eq. 4.1"),
         dict(label="friction-drive limit per track", symbol="F_max", unit="N",
              name=f"{pre}_Fmax",
-             formula=xl_friction_drive_limit("in_pretension", "in_drive_friction",
-                                             "in_wrap_angle"),
-             check=Check(Fmax), note="eq. 4.32 corrected (D3)"),
+             formula=xl_tensioner_drive_limit(
+                 "in_tensioner", "in_pretension",
+                 xl_belt_friction_factor("in_drive_friction", "in_wrap_angle"),
+                 "in_tight_share"),
+             check=Check(Fmax),
+             note="eq. 4.32 corrected (D3): T_0 (E - 1); locked: T_0 (E - 1)/(1 + a (E - 1))"),
+        dict(label="friction-drive limit (vehicle)", symbol="F_max", unit="N",
+             formula=f"=in_tracks*{pre}_Fmax", check=Check(case.vehicle.tracks * Fmax),
+             note="× n_t (D1); the sweep's drive_limit_N"),
     ]
     return solver, derived
+
+
+def _drive_items(row, pre):
+    """The drive's state at this slip, from the sweep: where the belt slips on the drive wheel,
+    the soil works at the soil slip (the node table's slip) and the belt takes the rest."""
+    return [
+        dict(label="soil slip (the slip of the node table)", symbol="i_s", unit="-",
+             value=float(row["soil_slip"]), name=f"{pre}_soil_slip",
+             note="the slip i where the drive passes the soil's thrust; else the slip at "
+                  "which the soil's thrust is what the slipping drive passes"),
+        dict(label="belt slip on the drive wheel", symbol="s_b", unit="-",
+             value=float(row["belt_slip"]), note="(1 - i) = (1 - i_s)(1 - s_b)"),
+        dict(label="drive utilisation", symbol="F_s/F_max", unit="-",
+             value=float(row["drive_utilisation"]),
+             note="the soil's thrust at the slip i over the drive limit; > 1: the belt slips"),
+        dict(label="required pretension per track", symbol="T_0", unit="N",
+             value=float(row["required_pretension_N"]),
+             note="the pretension at which the drive passes the thrust at the slip i"),
+    ]
 
 
 def _trapezoidal_items(case, pre, row, geo):
@@ -396,11 +422,12 @@ def write_node_sheet(w: Writer, ws, case: Case, model: str, slip: float, sinkage
         row, nodes, geo = trapezoidal_nodes(case, slip, sinkage)
     else:
         row, nodes, geo = wheeled_nodes(case, model, slip, sinkage)
-    comp = node_forces(case, nodes, slip)
+    # the soil works at the soil slip: the wheel's slip unless the belt slips on the drive
+    comp = node_forces(case, nodes, float(row["soil_slip"]))
     _node_sheet_title(w, ws, model, slip)
     solver, derived = _common_items(case, pre, slip, fixed_point(row, case.vehicle.tracks))
     more_solver, more_derived, extra = _MODEL_ITEMS[model](case, pre, row, geo)
-    solver += more_solver
+    solver += more_solver + _drive_items(row, pre)
     derived += more_derived
     if model != "trapezoidal":
         solver.insert(2, dict(label="sinkage mode", symbol="", unit="",
@@ -414,7 +441,7 @@ def write_node_sheet(w: Writer, ws, case: Case, model: str, slip: float, sinkage
                         "then the vehicle", items, with_tc=True)
     ws.cell(row=r, column=1,
             value="Nodes along the track, front to rear (one row per node)").font = bold()
-    first, last = _write_node_table(w, ws, r + 1, case, nodes, comp, pre, f"{pre}_slip",
+    first, last = _write_node_table(w, ws, r + 1, case, nodes, comp, pre, f"{pre}_soil_slip",
                                     model == "trapezoidal")
     for key, col in (("w", "K"), ("fs", "L"), ("fv", "M"), ("fr", "N"), ("x", "E")):
         w.range_name(f"{pre}_nodes_{key}", ws, col, first, last)

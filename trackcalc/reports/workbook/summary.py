@@ -37,6 +37,11 @@ _RESULT_HEADERS = (
     ("net_traction_ratio", "net traction ratio F_h/W [%]", "0.0%"),
     ("tractive_efficiency", "tractive efficiency η [%]", "0.0%"),
     ("drive_limited", "drive limited", None),
+    ("soil_slip", "soil slip i_s [%]", "0.00%"),
+    ("belt_slip", "belt slip on the drive wheel s_b [%]", "0.00%"),
+    ("drive_limit_N", "drive limit F_max [N]", "#,##0.0"),
+    ("drive_utilisation", "drive utilisation F_s/F_max [-]", "0.000"),
+    ("required_pretension_N", "required pretension per track T_0 [N]", "#,##0.0"),
 )
 
 
@@ -96,7 +101,8 @@ def write_results(w: Writer, ws, case, frames, uniform_layout):
                     val = float(val)
                 if live:
                     src = f"='Uniform'!{uniform_layout['cols'][key]}{uniform_layout['first'] + n}"
-                    scale = W if key.endswith("_N") else 1.0
+                    # slips: 1e-12 absolute (a belt slip is a difference of two slips)
+                    scale = W if key.endswith("_N") else 10.0 if key.endswith("slip") else 1.0
                     chk = Check(val) if isinstance(val, str) else Check(val, atol=1e-13 * scale)
                     w.formula(ws, r, col + j, src, chk, fmt=fmt)
                 else:
