@@ -55,7 +55,9 @@ __all__ = ["write_uniform", "NEWTON_STEPS"]
 #: S(x) = 1 - (1 - e^-x)/x equals t = F_t/F_lim.  From x_0 = MAX(2t, t/(1-t)), left of the
 #: root, the steps on the rising, concave S climb to it without overshooting, and
 #: quadratically: over t in (1e-8, 0.999) the largest relative error in x is 3e-6 after
-#: three steps, 6e-12 after four and 3e-14 (the conditioning of S, round-off) after five.
+#: three steps, 6e-12 after four and 3e-14 (the conditioning of S, round-off) after five;
+#: on the default case with a locked tensioner 1.1e-8 after four, 6e-16 after five
+#: (docs/excel.md, tests/reports/test_excel_drive.py).
 NEWTON_STEPS = 5
 
 #: The per-slip table's columns of the Newton chain's last step, the soil slip and the
