@@ -84,8 +84,16 @@ def test_every_builder_is_used_by_a_sheet():
     (formulas.xl_friction_limit("in_width", "in_contact_length", "shear_cohesion", "uf_Wt",
                                 "shear_angle"),
      "(in_width*in_contact_length*shear_cohesion)+(uf_Wt*TAN(RADIANS(shear_angle)))"),
-    (formulas.xl_friction_drive_limit("in_pretension", "in_drive_friction", "in_wrap_angle"),
-     "in_pretension*(EXP(in_drive_friction*RADIANS(in_wrap_angle))-1)"),
+    (formulas.xl_belt_friction_factor("in_drive_friction", "in_wrap_angle"),
+     "EXP(in_drive_friction*RADIANS(in_wrap_angle))"),
+    (formulas.xl_tensioner_drive_limit("in_tensioner", "in_pretension", "uf_E", "in_tight_share"),
+     'IF(in_tensioner="locked",(in_pretension*(uf_E-1))/(1+(in_tight_share*(uf_E-1))),'
+     "in_pretension*(uf_E-1))"),
+    (formulas.xl_required_pretension("D12", "uf_E", "uf_a"), "D12*((1/(uf_E-1))+uf_a)"),
+    (formulas.xl_belt_slip("A12", "AB12"), "IF(AB12<1,(A12-AB12)/(1-AB12),0)"),
+    (formulas.xl_soil_slip_start("U12"), "MAX(2*U12,U12/(1-U12))"),
+    (formulas.xl_tractive_effort("D12", "uf_Fmax", "uf_Fslip"),
+     "IF(D12>uf_Fmax,uf_Fslip,D12)"),
     (formulas.xl_shear_stress("shear_cohesion", "H9", "tz_tand", "I9", "in_K"),
      "(shear_cohesion+(H9*tz_tand))*(1-EXP(-(I9/in_K)))"),
     (formulas.xl_tractive_efficiency("{M}", "{I}", "{A}"),
@@ -103,3 +111,9 @@ def test_the_shear_factor_template_fills_per_row():
     assert text.startswith("IF(B12<0.05,B12*(1/2-B12*") and text.endswith(
         "1-((1-EXP(-B12))/B12))")
     assert "{" not in text
+
+
+def test_the_newton_step_is_the_shear_factor_over_its_slope():
+    text = formulas.xl_soil_slip_newton_step("V12", "U12")
+    assert text.startswith("V12-((IF(V12<0.05,") and text.endswith("))/(V12^2)))")
+    assert text.count("EXP(-V12)") == 2  # in S and in its slope

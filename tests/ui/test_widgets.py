@@ -178,7 +178,38 @@ def test_warnings_go_to_the_status(explorer, monkeypatch):
 def test_drive_limit_is_reported(explorer):
     explorer.sliders["pretension"].value = 0.5
     assert explorer.results["drive_limited"].any()
-    assert "friction drive limits the tractive effort" in explorer.status.value
+    assert "belt slips on the drive wheel from" in explorer.status.value
+    assert explorer.belt_slip_bands  # and the curves shade where
+
+
+def test_the_drive_controls_and_the_tight_share_enabled_only_for_locked():
+    ex = ModelExplorer(trackcalc.default_case(), "uniform",
+                       extra=("tensioner", "tight_share", "drive_friction", "wrap_angle"))
+    try:
+        assert isinstance(ex.choices["tensioner"], widgets.Dropdown)
+        assert ex.choices["tensioner"].options == ("constant", "locked")
+        assert ex.controls["tight_share"].disabled  # constant: a is not used
+        assert not ex.belt_slip_bands and "belt slips" not in ex.status.value
+        ex.choices["tensioner"].value = "locked"
+        assert not ex.controls["tight_share"].disabled
+        assert ex.case.track.tensioner == "locked"
+        # the default case limits from about 1.8 % with a = 0.5: the status says where
+        first = ex.results.loc[ex.results["drive_limited"], "slip"].min()
+        assert 0.015 < first < 0.025
+        assert f"belt slips on the drive wheel from {100 * first:.1f} % slip" in ex.status.value
+        assert ex.belt_slip_bands
+        ex.sliders["tight_share"].value = 0.2
+        assert ex.case.track.tight_share == pytest.approx(0.2)
+        ex.choices["tensioner"].value = "constant"
+        assert ex.controls["tight_share"].disabled
+        assert not ex.belt_slip_bands  # the bands follow the update
+        ex.sliders["drive_friction"].value = 0.3
+        ex.sliders["wrap_angle"].value = 120.0
+        assert (ex.case.track.drive_friction, ex.case.track.wrap_angle) == (0.3, 120.0)
+        ex.reset()
+        assert ex.controls["tight_share"].disabled and ex.case.track.tensioner == "constant"
+    finally:
+        ex.close()
 
 
 def test_slip_slider_moves_only_the_pressure_lines(explorer):

@@ -61,10 +61,11 @@ __all__ = ["write_uniform", "NEWTON_STEPS"]
 NEWTON_STEPS = 5
 
 #: The per-slip table's columns of the Newton chain's last step, the soil slip and the
-#: belt slip (after the 17 columns A-Q of the thrust and the performance, R-U the drive).
-_X_LAST = column_letter(22 + NEWTON_STEPS - 1)
-_SOIL_SLIP = column_letter(22 + NEWTON_STEPS)
-_BELT_SLIP = column_letter(23 + NEWTON_STEPS)
+#: belt slip (after the 17 columns A-Q of the thrust and the performance, R-U the drive, V
+#: the chain's start).
+_X_LAST = column_letter(22 + NEWTON_STEPS)
+_SOIL_SLIP = column_letter(23 + NEWTON_STEPS)
+_BELT_SLIP = column_letter(24 + NEWTON_STEPS)
 
 
 def _flim_note(case: Case) -> str:
