@@ -421,7 +421,11 @@ def test_stored_slips_are_the_decimals_asked_for(saved):
     ws = saved["Uniform"]
     first = int(re.sub(r"\D", "", ws.freeze_panes))
     columns["Uniform"] = [ws.cell(row=first + k, column=1).value for k in range(25)]
-    for col in (12, 23, 34):  # the Results tables of trackcalc's values
+    res = saved["Results"]
+    valued = [c for c in range(1, res.max_column + 1)
+              if "trackcalc's values" in str(res.cell(row=3, column=c).value)]
+    assert len(valued) == 3
+    for col in valued:  # the Results tables of trackcalc's values
         columns[f"Results col {col}"] = [saved["Results"].cell(row=5 + k, column=col).value
                                          for k in range(25)]
     for where, values in columns.items():
@@ -786,8 +790,12 @@ def _lookup_book():
                                 node_slip=None)
     wb = book.workbook
     first = int(re.sub(r"\D", "", wb["Uniform"].freeze_panes))
+    res = wb["Results"]  # the trapezoidal table, after the uniform one: its first ten columns
+    col = next(c for c in range(1, res.max_column + 1)
+               if str(res.cell(row=3, column=c).value).startswith("trapezoidal"))
+    _TRAP, _TRAP_END = (res.cell(row=3, column=c).column_letter for c in (col, col + 9))
     tables = {"B": "Results!$A$5:$J$29",  # uniform, formulas on the Uniform sheet
-              "C": "Results!$L$5:$U$29",  # trapezoidal, trackcalc's values
+              "C": f"Results!${_TRAP}$5:${_TRAP_END}$29",  # trapezoidal, trackcalc's values
               "D": f"Uniform!$A${first}:$M${first + 24}",
               "E": "Data!$B$2:$G$26"}
     column = {"B": 6, "C": 6, "D": 13, "E": 6}  # the drawbar pull F_h [N]
@@ -799,7 +807,7 @@ def _lookup_book():
         # LibreOffice's lookups and "-" forgive a difference in the last bits (its VLOOKUP
         # finds 0.09999999999999999 for 0.1; Excel's exact match does not): its
         # RAWSUBTRACT shows the stored slip itself minus the decimal
-        for col, cell in (("F", f"Results!L{4 + n}"), ("G", f"Data!B{1 + n}")):
+        for col, cell in (("F", f"Results!{_TRAP}{4 + n}"), ("G", f"Data!B{1 + n}")):
             ws[f"{col}{n}"] = f"=_xlfn.ORG.LIBREOFFICE.RAWSUBTRACT({cell},{i!r})"
     return wb
 

@@ -21,7 +21,7 @@ import trackcalc
 from trackcalc.equations.contact import uniform_thrust
 from trackcalc.models.drive import drive_limit
 from trackcalc.reports import workbook
-from trackcalc.reports.workbook.uniform import NEWTON_STEPS, _newton_chain
+from trackcalc.reports.workbook.uniform import NEWTON_STEPS, newton_chain
 
 #: The drive's columns of the sweep on the Uniform sheet: (sweep column, header start).
 DRIVE_COLUMNS = {
@@ -64,7 +64,7 @@ def _reference_soil_slip(case, slip):
 
 
 @pytest.mark.parametrize("name", ["locked", "weak", "heavy"])
-def test_the_newton_chain_finds_the_soil_slip(name):
+def test_thenewton_chain_finds_the_soil_slip(name):
     """After the chain's five steps the soil slip agrees with a root find to 1e-13 relative
     (the steps before: the error falls quadratically, the reason five are enough)."""
     case = cases()[name]
@@ -76,7 +76,7 @@ def test_the_newton_chain_finds_the_soil_slip(name):
     ref = np.array([_reference_soil_slip(case, i) for i in slip])
     limited = ref < slip
     assert limited.any()
-    chain = _newton_chain(np.full(slip.shape, limit / flim), case)
+    chain = newton_chain(np.full(slip.shape, limit / flim), case)
     assert len(chain) == NEWTON_STEPS + 1
     x_ref = ref * tr.contact_length / s.K
     errors = [float(np.max(np.abs(x - x_ref)[limited] / x_ref[limited])) for x in chain]

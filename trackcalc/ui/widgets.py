@@ -840,9 +840,9 @@ class ModelExplorer(Explorer):
 
 
 def drive_status(df, case) -> str:
-    """The status line's sentence on the drive: from which slip the belt slips on the drive
-    wheel, the soil's slip there and the pretension the drive needs; empty where it does
-    not limit.
+    """The status line's sentences on the drive: from which slip the belt slips on the drive
+    wheel, the soil's slip there and the pretension the drive would need; empty where the
+    drive does not limit.  Read from the sweep's columns.
 
     Examples
     --------
@@ -850,25 +850,21 @@ def drive_status(df, case) -> str:
     >>> case = trackcalc.default_case().replace(track__tensioner="locked")
     >>> print(drive_status(trackcalc.sweep(case, "uniform", [0.01, 0.1, 0.3]), case))
     ... # doctest: +NORMALIZE_WHITESPACE
-     The belt slips on the drive wheel from 10.0 % slip (uniform): the friction drive of the
-     locked tensioner passes 3.28 kN per track, the soil works at 1.8 % slip and the belt
-     takes the rest (7.6 % at 10 %). The drive would pass the thrust at every slip shown
-     with a pretension of 5.1 kN per track.
+     The belt slips on the drive wheel from 10.0 % slip (uniform): the locked tensioner's
+     drive passes at most 3.28 kN per track, the soil works at 1.8 % slip and the belt slips
+     the rest. A pretension of 6.1 kN per track would pass the thrust at every slip shown.
     """
     limited = df[df["drive_limited"]]
     if limited.empty:
         return ""
     first = limited.loc[limited["slip"].idxmin()]
     nt = case.vehicle.tracks
-    text = (f" The belt slips on the drive wheel from {100 * first['slip']:.1f} % slip "
-            f"({first['model']}): the friction drive of the {case.track.tensioner} tensioner "
-            f"passes {first['drive_limit_N'] / nt / 1e3:.2f} kN per track, the soil works at "
-            f"{100 * first['soil_slip']:.1f} % slip and the belt takes the rest "
-            f"({100 * first['belt_slip']:.1f} % at {100 * first['slip']:.0f} %).")
-    need = float(df["required_pretension_N"].max())
-    text += (f" The drive would pass the thrust at every slip shown with a pretension of "
-             f"{need / 1e3:.1f} kN per track.")
-    return text
+    return (f" The belt slips on the drive wheel from {100 * first['slip']:.1f} % slip "
+            f"({first['model']}): the {case.track.tensioner} tensioner's drive passes at most "
+            f"{first['drive_limit_N'] / nt / 1e3:.2f} kN per track, the soil works at "
+            f"{100 * first['soil_slip']:.1f} % slip and the belt slips the rest. A pretension "
+            f"of {float(df['required_pretension_N'].max()) / 1e3:.1f} kN per track would pass "
+            "the thrust at every slip shown.")
 
 
 def _check_names(what: str, names, valid) -> None:

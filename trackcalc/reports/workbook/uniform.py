@@ -49,7 +49,7 @@ from .formulas import (
     xl_uniform_pressure,
 )
 
-__all__ = ["write_uniform", "NEWTON_STEPS"]
+__all__ = ["write_uniform", "NEWTON_STEPS", "newton_chain"]
 
 #: Newton steps in cells for the soil slip at which the uniform track's mean shear factor
 #: S(x) = 1 - (1 - e^-x)/x equals t = F_t/F_lim.  From x_0 = MAX(2t, t/(1-t)), left of the
@@ -226,7 +226,7 @@ def write_uniform(w: Writer, ws, case: Case, df):
         _SOIL_SLIP: df["soil_slip"].to_numpy(dtype=float),
         _BELT_SLIP: df["belt_slip"].to_numpy(dtype=float),
     }
-    chain = _newton_chain(expected["U"], case)
+    chain = newton_chain(expected["U"], case)
     chain_cols = [column_letter(22 + k) for k in range(len(chain))]
     expected.update(zip(chain_cols, chain, strict=True))
     # forces to 1e-13 of the weight; slips and the chain's x to 1e-12 absolute besides the
@@ -263,7 +263,7 @@ def write_uniform(w: Writer, ws, case: Case, df):
                      "belt_slip": _BELT_SLIP}}
 
 
-def _newton_chain(target, case: Case):
+def newton_chain(target, case: Case):
     """x_0, ..., x_N of the sheet's Newton chain for S(x) = t, in double precision as its
     cells compute them (each chain cell's check; the last gives the soil slip where the belt
     slips).  S is the closed form of the thrust over the friction limit, its Taylor branch
