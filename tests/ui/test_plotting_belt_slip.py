@@ -22,10 +22,13 @@ from trackcalc.ui.plotting import (
 
 
 def _band_extent(patch):
-    """(left, right) of an axvspan in data coordinates."""
-    xs = patch.get_path().transformed(patch.get_patch_transform()).vertices[:, 0] \
-        if hasattr(patch, "get_patch_transform") else patch.get_xy()[:, 0]
-    return float(np.min(xs)), float(np.max(xs))
+    """(left, right) of an axvspan (a Rectangle) in data coordinates."""
+    return float(patch.get_x()), float(patch.get_x() + patch.get_width())
+
+
+def _band_height(patch):
+    """Height of an axvspan in axes coordinates (1 for a full band)."""
+    return float(patch.get_height())
 
 
 def _limited_sweep():
@@ -46,21 +49,26 @@ def test_the_band_spans_exactly_the_slips_where_the_belt_slips():
     df = _limited_sweep()
     fig, axes, _ = plot_performance(df)
     bands = fig.belt_slip_bands
+    runs = {}
     for model in ("uniform", "trapezoidal"):
         rows = df[df["model"] == model]
         slipping = 100.0 * rows.loc[rows["belt_slip"] > 0, "slip"].to_numpy()
-        assert slipping.size > 0 and slipping.size < len(rows)
+        assert 0 < slipping.size < len(rows)
         # the belt slips from one slip on: one run, from the first to the last such slip
-        assert belt_slip_runs(df, model) == [(slipping.min(), slipping.max())]
-    assert len(bands) == 2 * 4  # one band per model on each of the four panels
-    for band in bands:
-        lo, hi = _band_extent(band)
-        assert (lo, hi) in {r for m in ("uniform", "trapezoidal") for r in
-                            belt_slip_runs(df, m)}
+        runs[model] = belt_slip_runs(df, model)
+        assert runs[model] == [(slipping.min(), slipping.max())]
+    anywhere = 100.0 * np.unique(df.loc[df["belt_slip"] > 0, "slip"].to_numpy())
+    # two models: a grey band over the slips where any belt slips, a strip per model on top
+    assert len(bands) == 3 * 4
+    full = [b for b in bands if _band_height(b) == pytest.approx(1.0)]
+    strips = [b for b in bands if _band_height(b) < 0.1]
+    assert len(full) == 4 and len(strips) == 8
+    assert {_band_extent(b) for b in full} == {(anywhere.min(), anywhere.max())}
+    assert {_band_extent(b) for b in strips} == {r for m in runs for r in runs[m]}
     labels = [b.get_label() for b in bands if not b.get_label().startswith("_")]
-    assert labels == [f"{BELT_SLIP_LABEL} (uniform)", f"{BELT_SLIP_LABEL} (trapezoidal)"]
+    assert labels == [BELT_SLIP_LABEL]
     legend = [t.get_text() for t in axes.flat[0].get_legend().get_texts()]
-    assert f"{BELT_SLIP_LABEL} (uniform)" in legend
+    assert BELT_SLIP_LABEL in legend
     plt.close(fig)
 
 

@@ -130,23 +130,39 @@ def shade_belt_slip(axes, df, colours=None, previous=()):
     Returns
     -------
     list of Patch
-        the bands drawn (:func:`belt_slip_runs` of each model, on each panel);
-        the first of each model carries the legend label
-        :data:`BELT_SLIP_LABEL` (with the model's name if the sweep has more
-        than one) [-]
+        the bands drawn.  One model: a band over each of its
+        :func:`belt_slip_runs`, in its colour, labelled :data:`BELT_SLIP_LABEL`.
+        Several: a grey band over the slips at which any model's belt slips
+        (so that overlapping bands do not darken), labelled so, and for each
+        model a strip in its colour along the top of the panel over its own
+        runs [-]
     """
     for patch in previous:
         patch.remove()
     models = list(dict.fromkeys(df["model"]))
     colours = model_colours(models) if colours is None else colours
+    panels = list(np.asarray(axes, dtype=object).flat)
     out = []
-    for model in models:
-        label = BELT_SLIP_LABEL if len(models) == 1 else f"{BELT_SLIP_LABEL} ({model})"
-        for lo, hi in belt_slip_runs(df, model):
-            for ax in np.asarray(axes, dtype=object).flat:
-                out.append(ax.axvspan(lo, hi, color=colours[model], alpha=0.13, lw=0,
-                                      zorder=0, label=label))
+
+    def band(runs, label, **style):
+        for lo, hi in runs:
+            for ax in panels:
+                out.append(ax.axvspan(lo, hi, lw=0, zorder=0, label=label, **style))
                 label = "_nolegend_"
+
+    if len(models) == 1:
+        band(belt_slip_runs(df, models[0]), BELT_SLIP_LABEL, color=colours[models[0]],
+             alpha=0.13)
+        return out
+    if "belt_slip" not in df:
+        return out
+    anywhere = df.groupby("slip", sort=True)["belt_slip"].max().reset_index()
+    band(belt_slip_runs(anywhere.assign(model="any"), "any"), BELT_SLIP_LABEL, color="0.5",
+         alpha=0.13)
+    height = 0.02
+    for k, model in enumerate(models):
+        band(belt_slip_runs(df, model), "_nolegend_", color=colours[model], alpha=0.6,
+             ymin=1.0 - height * (k + 1), ymax=1.0 - height * k)
     return out
 
 
