@@ -344,6 +344,20 @@ def test_a_page_that_is_closed_gives_its_kernel_back(page, server):
     assert set(server_kernels(proc)) == before  # the first page keeps its own
 
 
+def test_the_tensioner_dropdown_enables_the_tight_share_and_the_status_says_where(page):
+    """Issue 18: constant, the tight share's box is disabled; locked, it is enabled, the
+    status says from which slip the belt slips and the plot image changes."""
+    box = page.locator(".trackcalc-value-tight_share input")
+    assert box.is_disabled(timeout=WAIT_MS)
+    before = page.evaluate(CANVAS_PRINT)
+    page.select_option(".trackcalc-choice-tensioner select", "locked")
+    page.wait_for_function("() => document.querySelector('.trackcalc-status').innerText"
+                           ".includes('belt slips on the drive wheel from')", timeout=WAIT_MS)
+    assert box.is_enabled(timeout=WAIT_MS)
+    page.wait_for_function(f"() => ({CANVAS_PRINT})() !== {before!r}", timeout=WAIT_MS)
+    assert "locked tensioner's drive passes at most" in page.inner_text(".trackcalc-status")
+
+
 #: Warnings that do not concern a local single-user server (issue 17), and tracebacks.
 NOISE = ("not trusted", "without encryption", "websocket_ping_timeout", "_xsrf",
          "Traceback", "Uncaught exception")
