@@ -18,6 +18,7 @@ import pytest
 from scipy.optimize import brentq
 
 import trackcalc
+from trackcalc.core.errors import StickSlipWarning
 from trackcalc.equations.contact import uniform_thrust
 from trackcalc.models.drive import drive_limit
 from trackcalc.reports import workbook
@@ -32,6 +33,8 @@ DRIVE_COLUMNS = {
     "belt_slip": "belt slip on the drive wheel",
 }
 
+pytestmark = pytest.mark.filterwarnings("ignore::trackcalc.core.errors.StickSlipWarning")
+
 SLIPS = [0.0, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.4, 0.6, 1.0]
 
 
@@ -45,6 +48,8 @@ def cases():
         "weak": default.replace(track__pretension="600 N"),  # constant, from about 1.1 %
         "heavy": default.replace(track__pretension="150 N", track__tensioner="locked",
                                  track__tight_share=0.3),  # the soil at a fraction of 1 %
+        # once the belt slips the drive passes the kinetic limit (and warns: stick-slip)
+        "kinetic": default.replace(track__tensioner="locked", track__drive_friction_kinetic=0.4),
     }
 
 
@@ -52,6 +57,8 @@ def _reference_soil_slip(case, slip):
     """The soil slip from the closed form by brentq, independently of the sheet's chain."""
     s, tr, law = case.soil, case.track, case.shear_law
     limit = float(drive_limit(tr))
+    slipping = limit if tr.drive_friction_kinetic is None else float(
+        drive_limit(tr, tr.drive_friction_kinetic))
 
     def thrust(i):
         return float(uniform_thrust(i, case.track_load, tr.contact_length, tr.width,
@@ -59,7 +66,7 @@ def _reference_soil_slip(case, slip):
 
     if thrust(slip) <= limit:
         return slip
-    return brentq(lambda i: thrust(i) - limit, 0.0, slip, xtol=1e-300, rtol=1e-15,
+    return brentq(lambda i: thrust(i) - slipping, 0.0, slip, xtol=1e-300, rtol=1e-15,
                   maxiter=500)
 
 
@@ -177,3 +184,15 @@ def test_results_and_node_sheets_carry_the_drive(recalculated):
                   "drive utilisation", "required pretension per track",
                   "friction-drive limit (vehicle)"):
         assert label in labels, label
+
+
+def test_the_kinetic_case_warns_and_the_sheet_passes_the_kinetic_limit(recalculated):
+    with pytest.warns(StickSlipWarning, match="stick and slip"):
+        trackcalc.sweep(cases()["kinetic"], "uniform", SLIPS)
+    _, values = recalculated
+    ws = values["kinetic"]["Uniform"]
+    named = {ws.cell(row=r, column=2).value: ws.cell(row=r, column=3).value
+             for r in range(1, 40)}
+    tr = cases()["kinetic"].track
+    assert named["F_slip"] == pytest.approx(float(drive_limit(tr, 0.4)), rel=1e-9)
+    assert named["F_slip"] < named["F_max"]

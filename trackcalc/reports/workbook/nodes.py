@@ -232,7 +232,10 @@ def sheet_sums(case, model, nodes, comp, row, x0):
     return SheetSums(
         Wt=Wt, lever_len=lever_len, x0=x0, est=est, tol=tol, tol_m=tol_m,
         Fs_sh=Fs_sh, V_sh=V_sh, Rp_sh=Rp_sh, M_sh=M_sh,
-        Fs_tc=float(row["soil_thrust_N"]) / nt, V_tc=float(row["vertical_force_N"]) / nt,
+        # the node table works at the soil slip: where the belt slips, the soil's thrust there
+        # is what the drive passes (the sweep's soil_thrust_N is the thrust demanded at i)
+        Fs_tc=float(row["tractive_effort_N"] if row["belt_slip"] > 0 else row["soil_thrust_N"])
+        / nt, V_tc=float(row["vertical_force_N"]) / nt,
         xbar_tc=float(row["centre_of_pressure_m"]),
         Re_tc=float(row["external_resistance_N"]) / nt,
         Ft_tc=float(row["tractive_effort_N"]) / nt,
