@@ -193,6 +193,12 @@ def test_frozen_headers(saved):
     assert ws.cell(row=header_row, column=1).value == "slip i [-]"
 
 
+def _table_column(ws, model):
+    """The first column of a model's table on the Results sheet (its label in row 3)."""
+    return next(c for c in range(1, ws.max_column + 1)
+                if str(ws.cell(row=3, column=c).value).startswith(f"{model}:"))
+
+
 def test_results_tables_have_units_in_headers(saved):
     ws = saved["Results"]
     heads = [c.value for c in ws[4] if c.value]
@@ -200,7 +206,8 @@ def test_results_tables_have_units_in_headers(saved):
     assert all(h.endswith("]") or h == "drive limited" for h in heads)
     # uniform: formulas on the Uniform sheet; the others: values
     assert str(ws["B5"].value).startswith("='Uniform'!")
-    assert isinstance(ws.cell(row=6, column=13).value, float)  # trapezoidal F_t, a value
+    trap = _table_column(ws, "trapezoidal")
+    assert isinstance(ws.cell(row=6, column=trap + 1).value, float)  # trapezoidal F_t, a value
 
 
 def test_charts_exist_with_their_series(default_book):
@@ -560,8 +567,9 @@ def test_results_given_are_written_not_recomputed(tmp_path, monkeypatch):
     assert back.run.models == ("uniform", "trapezoidal")
     assert (back.run.slip_start, back.run.slip_stop, back.run.slip_num) == (0.1, 0.4, 3)
     ws = xh.load_formulas(out)["Results"]
-    assert ws.cell(row=7, column=17).value == pytest.approx(df["drawbar_pull_N"].iloc[5],
-                                                            rel=1e-15)
+    trap = _table_column(ws, "trapezoidal")
+    assert ws.cell(row=7, column=trap + 5).value == pytest.approx(df["drawbar_pull_N"].iloc[5],
+                                                                  rel=1e-15)
 
 
 def _edit(path, out, values):
@@ -793,7 +801,9 @@ def _lookup_book():
     res = wb["Results"]  # the trapezoidal table, after the uniform one: its first ten columns
     col = next(c for c in range(1, res.max_column + 1)
                if str(res.cell(row=3, column=c).value).startswith("trapezoidal"))
-    _TRAP, _TRAP_END = (res.cell(row=3, column=c).column_letter for c in (col, col + 9))
+    from openpyxl.utils import get_column_letter
+
+    _TRAP, _TRAP_END = (get_column_letter(c) for c in (col, col + 9))
     tables = {"B": "Results!$A$5:$J$29",  # uniform, formulas on the Uniform sheet
               "C": f"Results!${_TRAP}$5:${_TRAP_END}$29",  # trapezoidal, trackcalc's values
               "D": f"Uniform!$A${first}:$M${first + 24}",

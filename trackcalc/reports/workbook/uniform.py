@@ -60,12 +60,11 @@ __all__ = ["write_uniform", "NEWTON_STEPS", "newton_chain"]
 #: (docs/excel.md, tests/reports/test_excel_drive.py).
 NEWTON_STEPS = 5
 
-#: The per-slip table's columns of the Newton chain's last step, the soil slip and the
-#: belt slip (after the 17 columns A-Q of the thrust and the performance, R-U the drive, V
-#: the chain's start).
-_X_LAST = column_letter(22 + NEWTON_STEPS)
-_SOIL_SLIP = column_letter(23 + NEWTON_STEPS)
-_BELT_SLIP = column_letter(24 + NEWTON_STEPS)
+#: The per-slip table's columns (1-based) of the Newton chain's last step, the soil slip and
+#: the belt slip: after the 17 columns A-Q of the thrust and the performance, R-U the drive,
+#: V the chain's start.
+_X_LAST_COL, _SOIL_SLIP_COL, _BELT_SLIP_COL = (22 + NEWTON_STEPS, 23 + NEWTON_STEPS,
+                                               24 + NEWTON_STEPS)
 
 
 def _flim_note(case: Case) -> str:
@@ -85,6 +84,8 @@ def write_uniform(w: Writer, ws, case: Case, df):
 
     s, tr, v = case.soil, case.track, case.vehicle
     nt, W, Wt = v.tracks, v.weight, case.track_load
+    _X_LAST, _SOIL_SLIP, _BELT_SLIP = (column_letter(c) for c in (
+        _X_LAST_COL, _SOIL_SLIP_COL, _BELT_SLIP_COL))
     w.title(ws, "Uniform pressure model — closed form, every result a live formula "
             "(eqs. 2.1, 4.1–4.3, 4.9, 4.30, 4.32–4.35)",
             "Change an input (sheet Inputs) or a slip (column A): every cell and chart "
