@@ -352,7 +352,8 @@ def test_the_tensioner_dropdown_enables_the_tight_share_and_the_status_says_wher
     before = page.evaluate(CANVAS_PRINT)
     page.select_option(".trackcalc-choice-tensioner select", "locked")
     page.wait_for_function("() => document.querySelector('.trackcalc-status').innerText"
-                           ".includes('belt slips on the drive wheel from')", timeout=WAIT_MS)
+                           ".includes('constant → locked')", timeout=WAIT_MS)
+    assert "belt slips on the drive wheel from" in page.inner_text(".trackcalc-status")
     assert box.is_enabled(timeout=WAIT_MS)
     page.wait_for_function(f"() => ({CANVAS_PRINT})() !== {before!r}", timeout=WAIT_MS)
     assert "locked tensioner's drive passes at most" in page.inner_text(".trackcalc-status")
