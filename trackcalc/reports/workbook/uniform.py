@@ -273,6 +273,9 @@ def newton_chain(target, case: Case):
     s, tr, law = case.soil, case.track, case.shear_law
     L, K = tr.contact_length, s.K
     t = np.asarray(target, dtype=float)
+    # the friction limit over the contact, as the sheet's uf_Flim (eq. 4.1 or 2.11)
+    flim = tr.width * L * float(law.strength(float(uniform_pressure(case.track_load, tr.width,
+                                                                     L))))
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         x = np.maximum(2.0 * t, t / (1.0 - t))
         out = [x]
@@ -280,7 +283,6 @@ def newton_chain(target, case: Case):
             # the steps stay left of the root, x <= i L/K; min(., 1) only absorbs round-off
             Fs = uniform_thrust(np.minimum(x * K / L, 1.0), case.track_load, L, tr.width,
                                 law.cohesion, law.angle, K)
-            flim = tr.width * L * law.cohesion + case.track_load * np.tan(np.radians(law.angle))
             S = Fs / flim
             series = 0.5 - x * (1 / 3 - x * (1 / 8 - x * (1 / 30 - x * (1 / 144 - x * (
                 1 / 840 - x / 5760)))))
