@@ -26,13 +26,14 @@ from dataclasses import replace
 from pathlib import Path
 
 from ..analysis.uncertainty import delta_method, monte_carlo, monte_carlo_memory
-from ..core.errors import CaseFileError, PlausibilityWarning, TrackcalcError
+from ..core.errors import CaseFileError, PlausibilityWarning, StickSlipWarning, TrackcalcError
 from ..core.version import __version__
 from ..iotools.atomic import OutputTransaction
 from ..iotools.casefile import default_case
 from ..iotools.load import load_case
 from ..iotools.workbook_reader import read_workbook
 from ..models.case import make_run
+from ..models.drive import drive_onsets, drive_text
 from ..models.outcome import sweep_models
 from ..reports import workbook  # write_workbook looked up at each call (a test replaces it)
 from ..reports.bandsheet import bands_csv_text
@@ -100,6 +101,8 @@ def cmd_run(args, outputs: OutputTransaction) -> int:
             "-o results.csv, or pipe the output")
     else:
         say(format_table(df))
+    for line in drive_text(case, drive_onsets(df, case)):  # what the pretension must be
+        say(line)
     _report_outcome(outcome, where)
     sampled = [m for m in models if outcome.failure(m) is None]
     if args.samples is not None and len(sampled) < len(models):
@@ -110,9 +113,11 @@ def cmd_run(args, outputs: OutputTransaction) -> int:
              else None)
     with warnings.catch_warnings(record=True) as caught:  # the sweep has said them once
         warnings.simplefilter("always", PlausibilityWarning)
+        warnings.simplefilter("always", StickSlipWarning)  # said by the sweep: kept here
         _write_outputs(args, outputs, case, models, node_slip, outcome, bands)
     said = {str(w) for w in outcome.warnings}
-    print_warnings([w for w in caught if str(w.message) not in said], PlausibilityWarning)
+    print_warnings([w for w in caught if str(w.message) not in said
+                    and not issubclass(w.category, StickSlipWarning)], PlausibilityWarning)
     for out in outputs.commit():
         say(f"wrote {out}")
     return EXIT_SOME_FAILED if outcome.failures else 0
