@@ -193,6 +193,12 @@ def test_frozen_headers(saved):
     assert ws.cell(row=header_row, column=1).value == "slip i [-]"
 
 
+def _table_column(ws, model):
+    """The first column of a model's table on the Results sheet (its label in row 3)."""
+    return next(c for c in range(1, ws.max_column + 1)
+                if str(ws.cell(row=3, column=c).value).startswith(f"{model}:"))
+
+
 def test_results_tables_have_units_in_headers(saved):
     ws = saved["Results"]
     heads = [c.value for c in ws[4] if c.value]
@@ -200,7 +206,8 @@ def test_results_tables_have_units_in_headers(saved):
     assert all(h.endswith("]") or h == "drive limited" for h in heads)
     # uniform: formulas on the Uniform sheet; the others: values
     assert str(ws["B5"].value).startswith("='Uniform'!")
-    assert isinstance(ws.cell(row=6, column=13).value, float)  # trapezoidal F_t, a value
+    trap = _table_column(ws, "trapezoidal")
+    assert isinstance(ws.cell(row=6, column=trap + 1).value, float)  # trapezoidal F_t, a value
 
 
 def test_charts_exist_with_their_series(default_book):
@@ -421,7 +428,11 @@ def test_stored_slips_are_the_decimals_asked_for(saved):
     ws = saved["Uniform"]
     first = int(re.sub(r"\D", "", ws.freeze_panes))
     columns["Uniform"] = [ws.cell(row=first + k, column=1).value for k in range(25)]
-    for col in (12, 23, 34):  # the Results tables of trackcalc's values
+    res = saved["Results"]
+    valued = [c for c in range(1, res.max_column + 1)
+              if "trackcalc's values" in str(res.cell(row=3, column=c).value)]
+    assert len(valued) == 3
+    for col in valued:  # the Results tables of trackcalc's values
         columns[f"Results col {col}"] = [saved["Results"].cell(row=5 + k, column=col).value
                                          for k in range(25)]
     for where, values in columns.items():
@@ -556,8 +567,9 @@ def test_results_given_are_written_not_recomputed(tmp_path, monkeypatch):
     assert back.run.models == ("uniform", "trapezoidal")
     assert (back.run.slip_start, back.run.slip_stop, back.run.slip_num) == (0.1, 0.4, 3)
     ws = xh.load_formulas(out)["Results"]
-    assert ws.cell(row=7, column=17).value == pytest.approx(df["drawbar_pull_N"].iloc[5],
-                                                            rel=1e-15)
+    trap = _table_column(ws, "trapezoidal")
+    assert ws.cell(row=7, column=trap + 5).value == pytest.approx(df["drawbar_pull_N"].iloc[5],
+                                                                  rel=1e-15)
 
 
 def _edit(path, out, values):
@@ -786,8 +798,14 @@ def _lookup_book():
                                 node_slip=None)
     wb = book.workbook
     first = int(re.sub(r"\D", "", wb["Uniform"].freeze_panes))
+    res = wb["Results"]  # the trapezoidal table, after the uniform one: its first ten columns
+    col = next(c for c in range(1, res.max_column + 1)
+               if str(res.cell(row=3, column=c).value).startswith("trapezoidal"))
+    from openpyxl.utils import get_column_letter
+
+    _TRAP, _TRAP_END = (get_column_letter(c) for c in (col, col + 9))
     tables = {"B": "Results!$A$5:$J$29",  # uniform, formulas on the Uniform sheet
-              "C": "Results!$L$5:$U$29",  # trapezoidal, trackcalc's values
+              "C": f"Results!${_TRAP}$5:${_TRAP_END}$29",  # trapezoidal, trackcalc's values
               "D": f"Uniform!$A${first}:$M${first + 24}",
               "E": "Data!$B$2:$G$26"}
     column = {"B": 6, "C": 6, "D": 13, "E": 6}  # the drawbar pull F_h [N]
@@ -799,7 +817,7 @@ def _lookup_book():
         # LibreOffice's lookups and "-" forgive a difference in the last bits (its VLOOKUP
         # finds 0.09999999999999999 for 0.1; Excel's exact match does not): its
         # RAWSUBTRACT shows the stored slip itself minus the decimal
-        for col, cell in (("F", f"Results!L{4 + n}"), ("G", f"Data!B{1 + n}")):
+        for col, cell in (("F", f"Results!{_TRAP}{4 + n}"), ("G", f"Data!B{1 + n}")):
             ws[f"{col}{n}"] = f"=_xlfn.ORG.LIBREOFFICE.RAWSUBTRACT({cell},{i!r})"
     return wb
 
