@@ -25,8 +25,9 @@ __all__ = ["Parameter", "PARAMETERS", "FIT_QUANTITIES", "MODEL_NAMES", "FLAT_MOD
            "EXIT_RULES", "SHEAR_LAWS", "INTERNAL_RESISTANCE_RULES", "spec", "parameter", "by_key",
            "display_unit", "CASE_TABLES", "key_hint", "implausible"]
 
-#: The flat track models: a pressure distribution over a flat contact of length L.
-FLAT_MODELS = ("uniform", "trapezoidal")
+#: The flat track models: a pressure distribution over a flat contact of length L
+#: (uniform, the dynamic trapezoid, Wong's multi-peak pressure under road wheels).
+FLAT_MODELS = ("uniform", "trapezoidal", "multipeak")
 
 #: The track models on wheels: a contact shaped by the wheels' sinkages and the tilt.
 WHEELED_MODELS = ("rigid", "flexible")
@@ -458,6 +459,10 @@ PARAMETERS: tuple[Parameter, ...] = (
     _P("track", "okello_C", "C", "dimensionless",
        "flexible, okello rule: rear exit = C x front entry (eq. 4.21)", 1.0 / 3.0, 0, 1,
        label="Okello's C", source="eq. 4.21 (Okello)", **_ONE),
+    _P("track", "road_wheels", "n_w", "int",
+       "multipeak: road wheels on the contact, front and rear included (2: front and rear "
+       "only; more for intermediate wheels); the pressure peaks under each", 2, 2, None,
+       label="road wheels n_w", source="Wong's multi-peak pressure (docs/model.md)", **_TEXT),
 )
 
 #: Quantities the bevameter fits (:mod:`trackcalc.fitting`) report or observe

@@ -75,6 +75,7 @@ class Track:
     exit_rule: str = "ratio"
     exit_ratio: float = 1.0 / 3.0
     okello_C: float = 1.0 / 3.0
+    road_wheels: int = 2  # multipeak: wheels on the contact, front and rear included [-]
 
 
 class ShearLaw(NamedTuple):
@@ -417,7 +418,7 @@ class Case:
             ("track", ("width", "contact_length", "wheel_radius", "wheel_spacing")),
             ("track", ("pretension", "drive_friction", "wrap_angle", "internal_loss")),
             ("track", ("sinkage", "tilt", "exit_rule", "exit_ratio", "okello_C")),
-            ("track", ("shear", "internal_resistance_rule")),
+            ("track", ("shear", "internal_resistance_rule", "road_wheels")),
         )
 
         unc = self.uncertainty or Uncertainty()
@@ -489,7 +490,7 @@ def _replace_hint(name: str) -> str:
 
 
 #: Choices :meth:`Case.summary` shows only when the case does not take the default.
-_SHOWN_WHEN_SET = frozenset({"shear", "internal_resistance_rule"})
+_SHOWN_WHEN_SET = frozenset({"shear", "internal_resistance_rule", "road_wheels"})
 
 
 def check_case(soil: Soil, vehicle: Vehicle, track: Track) -> None:
