@@ -356,7 +356,8 @@ def test_model_explorer_sliders_take_label_unit_scale_from_the_registry():
     for s in SLIDERS + EXTRA_SLIDERS:
         p = parameter(s.table, s.key)
         assert (s.label, s.unit, s.to_si) == (p.label, p.display_unit, p.scale), s.name
-        assert s.description == f"{p.label} [{p.display_unit}]"
+        # a count (road_wheels) has no unit to show
+        assert s.description == (f"{p.label} [{p.display_unit}]" if p.display_unit else p.label)
     for c in CHOICES:
         assert c.label == parameter(c.table, c.key).label
 

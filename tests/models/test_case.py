@@ -109,7 +109,7 @@ BAD_VALUES = [
     ("slip = { start = 0.0, stop = 0.6, num = 25 }", "slip = { start = 0.0, stop = 0.6, num = 0 }",
      ["slip.num", "whole number"]),
     ('models = ["uniform", "trapezoidal", "rigid", "flexible"]', 'models = ["uniform", "bogus"]',
-     ["[run] models", "'bogus'", "uniform, trapezoidal, rigid, flexible"]),
+     ["[run] models", "'bogus'", "uniform, trapezoidal, multipeak, rigid, flexible"]),
     ("c_a = ", "c_aa = ", ["unknown key [soil] c_aa"]),
     ("[run]", "[runs]", ["unknown table [runs]"]),
     ('K = "25 mm" ', 'K = "25 mm ', ["malformed TOML", "line 17"]),

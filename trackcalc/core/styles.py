@@ -15,7 +15,8 @@ from __future__ import annotations
 __all__ = ["MODEL_COLOURS", "CYCLE_HEX", "MODEL_DASHES", "QUANTITY_STYLES", "model_hex"]
 
 #: One colour per model, the same on every plot of every notebook and in the workbook.
-MODEL_COLOURS = {"uniform": "C0", "trapezoidal": "C1", "rigid": "C2", "flexible": "C3"}
+MODEL_COLOURS = {"uniform": "C0", "trapezoidal": "C1", "rigid": "C2", "flexible": "C3",
+                 "multipeak": "C9"}
 
 #: matplotlib's default colour cycle (``tab10``) as RGB hex, without ``#``.
 CYCLE_HEX = {"C0": "1F77B4", "C1": "FF7F0E", "C2": "2CA02C", "C3": "D62728", "C4": "9467BD",
@@ -23,7 +24,7 @@ CYCLE_HEX = {"C0": "1F77B4", "C1": "FF7F0E", "C2": "2CA02C", "C3": "D62728", "C4
 
 #: Dash of each model's line in the workbook charts (DrawingML ``prstDash``).
 MODEL_DASHES = {"uniform": "solid", "trapezoidal": "dash", "rigid": "lgDashDot",
-                "flexible": "sysDot"}
+                "flexible": "sysDot", "multipeak": "sysDash"}
 
 #: RGB hex and dash of the three forces on one model's chart: colours that no model
 #: has (cycle C4, C5 and black), so that a force curve is never mistaken for a model.

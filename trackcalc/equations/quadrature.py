@@ -93,7 +93,7 @@ def grading_levels(length_over_K):
     return int(np.clip(np.ceil(np.log2(max(r, 1.0) / 8.0)) + 1, 2, 60))
 
 
-def graded_nodes(levels, grade_start=True, grade_end=False):
+def graded_nodes(levels, grade_start=True, grade_end=False, max_panel=None):
     """Gauss–Legendre nodes and weights on [0, 1], panels graded towards the ends.
 
     Parameters
@@ -102,6 +102,11 @@ def graded_nodes(levels, grade_start=True, grade_end=False):
         number of geometric panels (ratio 2) towards each graded end [-]
     grade_start, grade_end : bool
         grade towards 0, towards 1, or both (then the halves are graded) [-]
+    max_panel : float, optional
+        widest panel, in (0, 1]: a graded panel wider than it is split into
+        equal panels no wider (so that a pressure with a period of that
+        length, Wong's multi-peak pressure under road wheels, has at most
+        one period on a panel); default None: the graded panels alone [-]
 
     Returns
     -------
@@ -113,12 +118,19 @@ def graded_nodes(levels, grade_start=True, grade_end=False):
     >>> t, w = graded_nodes(4)
     >>> t.size, round(float(w.sum()), 15), round(float(np.sum(w * t**3)), 15)
     (64, 1.0, 0.25)
+    >>> graded_nodes(4, max_panel=0.25)[0].size  # [0.5, 1] split in two
+    80
     """
     levels = int(levels)
     if levels < 1:
         raise InputError(f"levels = {levels} must be a whole number >= 1")
+    if max_panel is not None:
+        check_range("max_panel", max_panel, 0, 1, lo_open=True)
     if grade_start and grade_end:
-        t1, w1 = graded_nodes(levels, True, False)
+        if max_panel is not None:  # the halves, each on [0, 1], take twice the width
+            t1, w1 = graded_nodes(levels, True, False, min(1.0, 2.0 * max_panel))
+        else:
+            t1, w1 = graded_nodes(levels, True, False)
         t = np.concatenate([0.5 * t1, 1.0 - 0.5 * t1[::-1]])
         w = np.concatenate([0.5 * w1, 0.5 * w1[::-1]])
         return t, w
@@ -126,6 +138,12 @@ def graded_nodes(levels, grade_start=True, grade_end=False):
         edges = np.array([0.0, 1.0])
     else:
         edges = np.concatenate([[0.0], 2.0 ** -np.arange(levels - 1, -1, -1.0)])
+    if max_panel is not None:
+        parts = np.ceil(np.diff(edges) / max_panel * (1.0 - 1e-12)).astype(int)
+        if np.any(parts > 1):
+            edges = np.concatenate([np.linspace(a, b, k + 1)[:-1] for a, b, k in
+                                    zip(edges[:-1], edges[1:], parts, strict=True)]
+                                   + [edges[-1:]])
     a, b = edges[:-1, None], edges[1:, None]
     t = (0.5 * (b - a) * _GL_T + 0.5 * (b + a)).ravel()
     w = (0.5 * (b - a) * _GL_W).ravel()

@@ -151,8 +151,11 @@ def read_workbook(path) -> WorkbookInputs:
                                         "not a workbook trackcalc wrote")
                 return load_workbook(io.BytesIO(data), data_only=data_only)
             except (InvalidFileException, zipfile.BadZipFile, KeyError, ValueError,
-                    TypeError, OSError, ParseError, zlib.error, EOFError) as exc:
-                # ParseError: a damaged sheet's XML; zlib.error: a damaged compressed member
+                    TypeError, OSError, ParseError, zlib.error, EOFError, RuntimeError,
+                    NotImplementedError) as exc:
+                # ParseError: a damaged sheet's XML; zlib.error: a damaged compressed member;
+                # RuntimeError, NotImplementedError: zipfile's answer to a member whose flag
+                # bits (flipped) say encrypted or an unknown compression
                 detail = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
                 raise CaseFileError(f"{p}: not a readable Excel workbook (.xlsx): "
                                     f"{detail}") from None

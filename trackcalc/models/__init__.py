@@ -2,7 +2,7 @@
 
 :mod:`.case` (the parameter dataclasses), :mod:`.validity` (whether the soil
 can carry the track at all), :mod:`.results` (what a model returns),
-:mod:`.flat` (uniform and dynamic trapezoidal pressure),
+:mod:`.flat` (uniform, dynamic trapezoidal and multi-peak pressure),
 :mod:`.wheeled` (rigid track with tilt, flexible track on wheels: the
 :class:`~.wheeled.WheeledProblem` and its fixed- and free-tilt solves),
 :mod:`.solver` (the batched damped Newton they use), :mod:`.sweep`
@@ -17,7 +17,7 @@ files, workbooks or widgets.
 """
 
 from .case import Case, Run, Soil, Track, Vehicle
-from .flat import trapezoidal_track, uniform_track
+from .flat import multipeak_track, trapezoidal_track, uniform_track
 from .outcome import (
     ModelFailure,
     SweepOutcome,
@@ -38,6 +38,7 @@ from .sweep import (
 from .wheeled import flexible_track, rigid_track
 
 __all__ = ["Case", "Soil", "Vehicle", "Track", "Run", "uniform_track", "trapezoidal_track",
+           "multipeak_track",
            "rigid_track", "flexible_track", "sweep", "contact_profile", "contact_ends",
            "contact_solution", "ContactSolution", "track_outline", "MODELS",
            "RESULT_COLUMNS", "DIAGNOSTIC_COLUMNS", "sweep_models", "SweepOutcome",

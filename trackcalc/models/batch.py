@@ -10,7 +10,7 @@ carry the track, a vehicle that would tip) is not an error of the batch: its
 row is NaN, ``ok[k]`` is False and its message is kept.  A set's plausibility
 warnings are not passed on (the case's own sweep gives them once).
 
-The uniform and trapezoidal models are vectorised over sets: blocks of
+The uniform, trapezoidal and multi-peak models are vectorised over sets: blocks of
 sets are solved at every (set, slip) point at once, the case values of the
 block as arrays (:func:`~trackcalc.models.flat.flat_points`).  The rigid and
 flexible models solve one set after another.
@@ -33,7 +33,7 @@ from ..core.errors import InputError, PlausibilityWarning, SolverError
 from ..core.parameters import FLAT_MODELS, spec
 from ..equations.quadrature import graded_nodes, grading_levels
 from .case import Case, passes_cross_checks
-from .flat import flat_points
+from .flat import flat_nodes, flat_points
 from .results import check_slip
 from .sweep import MODELS, result_columns, solve_model
 from .validity import carries_load, check_load_bearing
@@ -276,8 +276,10 @@ def _solve_flat(case: Case, model: str, names, values, slip, sinkage):
     nodes: dict = {}
     redo = []
     for (_, level), block in sorted(groups.items()):
-        if level not in nodes:
-            nodes[level] = graded_nodes(level)
+        if level not in nodes:  # the multi-peak panels follow the case's road wheels too
+            # (a whole number: a batch cannot vary it, as it cannot vary tracks)
+            nodes[level] = (graded_nodes(level) if model != "multipeak"
+                            else flat_nodes(case, model, level))
         t, w = nodes[level]
         rows = np.array(block)
         stack = _stacked(case, arrays, rows, m)

@@ -1,4 +1,4 @@
-"""The flat-contact models: uniform pressure and the dynamic trapezoid (section 4.4.1).
+"""The flat-contact models: uniform, the dynamic trapezoid (section 4.4.1), the multi-peak.
 
 uniform
     uniform pressure W/(bL) (eq. 4.3) on a flat contact; thrust by eq. 4.9,
@@ -7,6 +7,14 @@ trapezoidal
     straight-line pressure (eqs. 4.4–4.6) whose centre follows the weight
     transfer of the drawbar pull, solved at every slip; beyond the third
     points a partial-contact triangle (:func:`trackcalc.equations.pressure.linear_contact`).
+multipeak
+    Wong's multi-peak pressure under road wheels,
+    :math:`\\bar p\\,[1 + \\cos(2N\\pi x/L)]` with N = ``road_wheels`` − 1
+    (:func:`trackcalc.equations.pressure.multipeak_pressure`), on the same
+    flat contact and the same integrator, on nodes that resolve the N
+    periods (:func:`flat_nodes`); no weight transfer (the wheels fix the
+    peaks), compaction resistance from the deepest sinkage, under the peak
+    pressure :math:`2\\bar p`.
 """
 
 from __future__ import annotations
@@ -26,6 +34,7 @@ from ..equations.drive import friction_drive_limit
 from ..equations.pressure import (
     centre_of_pressure,
     linear_contact,
+    multipeak_pressure,
     trapezoid_end_pressures,
     trapezoid_end_pressures_derivative,
     trapezoid_pressure,
@@ -38,7 +47,8 @@ from .case import Case
 from .results import check_slip, internal_terms, track_result
 from .validity import check_load_bearing, check_sinkage
 
-__all__ = ["uniform_track", "trapezoidal_track", "flat_nodes", "linear_nodes", "flat_points"]
+__all__ = ["uniform_track", "trapezoidal_track", "multipeak_track", "flat_nodes", "linear_nodes",
+           "multipeak_nodes", "flat_contact_nodes", "road_wheel_spacings", "flat_points"]
 
 
 def _node_axis(value, k=1):
@@ -77,9 +87,128 @@ def _at(case: Case, idx):
     return dataclasses.replace(case, **changes) if changes else case
 
 
-def flat_nodes(case: Case):
-    """Nodes on [0, 1] for a flat contact, graded for the case's L/K."""
-    return graded_nodes(grading_levels(case.track.contact_length / case.soil.K))
+def road_wheel_spacings(case: Case):
+    """N = ``road_wheels`` − 1, the spacings between the road wheels (multipeak) [-]."""
+    return np.asarray(case.track.road_wheels) - 1
+
+
+def flat_nodes(case: Case, model: str = "uniform", levels=None):
+    """Nodes on [0, 1] for a flat contact, graded for the case's L/K.
+
+    For ``"multipeak"`` no panel is wider than one road-wheel spacing
+    ``1/N``: a 16-point Gauss–Legendre panel then integrates the cosine of
+    one period (times the shear factor) to round-off; the panels the
+    grading gives for L/K are split where wider (N = 1, 2: none is).
+    ``levels`` (default :func:`~trackcalc.equations.quadrature.grading_levels`
+    of the case's L/K) is given by a batch that groups its sets by level.
+    """
+    if levels is None:
+        levels = grading_levels(case.track.contact_length / case.soil.K)
+    if model != "multipeak":
+        return graded_nodes(levels)
+    N = int(np.max(road_wheel_spacings(case)))
+    return graded_nodes(levels, max_panel=1.0 / N)
+
+
+def multipeak_nodes(case: Case, t, w):
+    """Arc length, weights and Wong's multi-peak pressure at the nodes of the flat contact.
+
+    Each with a trailing node axis; the whole contact ``[0, L]`` is loaded.
+    """
+    tr = case.track
+    L = _node_axis(tr.contact_length)
+    pbar = uniform_pressure(case.track_load, tr.width, tr.contact_length)
+    x = L * t
+    return x, L * w, multipeak_pressure(x, _node_axis(pbar), L,
+                                        _node_axis(road_wheel_spacings(case)))
+
+
+def flat_contact_nodes(case: Case, model: str, state, t, w):
+    """The loaded part's start, arc length, weights and pressure of a solved flat state.
+
+    ``state`` is the model's result at some slips (its ``centre_of_pressure``
+    sets the uniform and trapezoidal lines); one row of nodes per slip.
+    """
+    if model == "multipeak":
+        x, wl, p = multipeak_nodes(case, t, w)
+        n = np.shape(state["centre_of_pressure"])
+        start = np.zeros(n)
+        return (start, *(np.broadcast_to(q, n + np.shape(t)) for q in (x, wl, p)))
+    lc, arc, wl, p = linear_nodes(case, state["centre_of_pressure"], t, w)
+    return lc.start, arc, wl, p
+
+
+def multipeak_track(case: Case, slip):
+    r"""One track under Wong's multi-peak pressure of ``road_wheels`` road wheels, at each slip.
+
+    Parameters
+    ----------
+    case : Case
+        the calculation case (its ``[track] road_wheels``, N + 1)
+    slip : array_like
+        slips, in [0, 1] [-]
+
+    Returns
+    -------
+    dict of ndarray
+        per-track forces [N] and diagnostics, each of the shape of ``slip``
+
+    Notes
+    -----
+    The pressure :math:`p = \bar p\,[1 + \cos(2N\pi x/L)]`,
+    :math:`\bar p = W_t/(bL)`, peaks (:math:`2\bar p`) under each road
+    wheel, at both ends of the contact and every :math:`L/N` between.  The
+    thrust is :func:`~trackcalc.equations.contact.integrate_contact_stresses`
+    on the flat contact, as for the uniform and trapezoidal models; it
+    equals :func:`~trackcalc.equations.contact.multipeak_thrust` to
+    round-off.  The compaction resistance (eq. 4.30) is that of the deepest
+    sinkage, under the peak pressure :math:`2\bar p`, as the other flat
+    models take it from their largest pressure; the wheels fix the peaks,
+    so there is no weight transfer.  Drive limit, internal resistance and
+    drawbar pull as for every model
+    (:func:`~trackcalc.models.results.track_result`).
+
+    Examples
+    --------
+    >>> from trackcalc import default_case
+    >>> r = multipeak_track(default_case(), [0.0, 0.2])
+    >>> [round(float(v), 3) for v in r["soil_thrust"]]
+    [0.0, 7353.488]
+    """
+    i = check_slip(slip)
+    check_load_bearing(case)
+    t, w = flat_nodes(case, "multipeak")
+    out = _multipeak_state(case, i, t, w)
+    check_sinkage(case, "multipeak", i, out["max_sinkage"])
+    return out
+
+
+def _multipeak_state(case: Case, slip, t, w):
+    """Forces of one track under the multi-peak pressure at the slips ``slip``."""
+    s, tr, sh = case.soil, case.track, case.shear_law
+    x, wl, p = multipeak_nodes(case, t, w)
+    forces = integrate_contact_stresses(x, x, 0.0, wl, p, slip[..., None],
+                                        _node_axis(sh.cohesion), _node_axis(sh.angle),
+                                        _node_axis(s.K), _node_axis(tr.width),
+                                        contract=_stacked(case))
+    shape = np.shape(forces.thrust)
+    pbar = uniform_pressure(case.track_load, tr.width, tr.contact_length)
+    peak = np.broadcast_to(2.0 * pbar, shape)  # under every road wheel, both ends included
+    z_max = bekker_sinkage(peak, s.k_c, s.k_phi, s.n, tr.width)
+    external = compaction_resistance(z_max, s.k_c, s.k_phi, s.n, tr.width)
+    L = np.broadcast_to(np.asarray(tr.contact_length, dtype=float), shape)
+    return track_result(case, forces.thrust, external, {
+        "front_pressure": peak, "rear_pressure": peak, "peak_pressure": peak,
+        "front_sinkage": z_max, "rear_sinkage": z_max, "max_sinkage": z_max,
+        "tilt": np.zeros(shape),
+        # the cosine's first moment vanishes over whole periods: the load acts mid-contact
+        "centre_of_pressure": 0.5 * L,
+        "contact_start": np.zeros(shape),
+        "loaded_length": L,
+        "partial_contact": np.zeros(shape, dtype=bool),
+        "vertical_force": forces.vertical,
+        "vertical_residual": forces.vertical - case.track_load,
+    })
 
 
 def uniform_track(case: Case, slip):
@@ -379,24 +508,27 @@ def _trapezoid_state(case: Case, i, t, w, strict=True):
 
 
 def flat_points(case: Case, model: str, slip, t, w):
-    """The uniform or trapezoidal model at points whose case values may be arrays.
+    """The uniform, trapezoidal or multi-peak model at points whose case values may be arrays.
 
     ``case`` may hold, for some keys, arrays of the shape of ``slip`` (one
     value per point: a batch of parameter sets, each at its slips, flattened);
     the nodes ``t, w`` are shared (:func:`flat_nodes` of every point's L/K,
-    so the points are grouped by grading level).  Nothing is checked here:
+    so the points are grouped by grading level, and for the multi-peak
+    model by road wheels).  Nothing is checked here:
     the caller has checked each set's case and its load bearing
     (:func:`~trackcalc.models.validity.check_load_bearing`).
 
     Returns
     -------
     out : dict of ndarray
-        the per-track results of :func:`uniform_track` or
-        :func:`trapezoidal_track`, of the shape of ``slip``
+        the per-track results of :func:`uniform_track`,
+        :func:`trapezoidal_track` or :func:`multipeak_track`, of the shape of ``slip``
     failed : ndarray of bool
         the points where the weight transfer has no solution [-]
     """
     i = np.asarray(slip, dtype=float)
+    if model == "multipeak":
+        return _multipeak_state(case, i, t, w), np.zeros(i.shape, dtype=bool)
     if model == "uniform":
         xcp = np.broadcast_to(0.5 * np.asarray(case.track.contact_length, dtype=float), i.shape)
         return _linear_state(case, i, xcp, t, w), np.zeros(i.shape, dtype=bool)

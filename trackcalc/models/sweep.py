@@ -26,6 +26,7 @@ from ..equations.performance import (
     traction_coefficient,
     tractive_efficiency,
 )
+from ..equations.pressure import multipeak_pressure
 from ..equations.profiles import flexible_outline, rigid_outline
 from ..equations.soil import (
     bekker_pressure,
@@ -33,8 +34,9 @@ from ..equations.soil import (
     shear_stress_development,
 )
 from .case import MAX_SLIPS, Case
-from .flat import flat_nodes, linear_nodes, trapezoidal_track, uniform_track
+from .flat import flat_contact_nodes, flat_nodes, multipeak_track, trapezoidal_track, uniform_track
 from .results import DIAGNOSTIC_COLUMNS, check_slip
+from .validity import mean_pressure
 from .wheeled import flexible_track, rigid_track, solve_wheeled
 
 __all__ = ["sweep", "sweep_arguments", "contact_profile", "MODELS", "solve_model",
@@ -44,8 +46,8 @@ __all__ = ["sweep", "sweep_arguments", "contact_profile", "MODELS", "solve_model
 
 
 #: Model name -> function(case, slip) -> dict of per-track arrays.
-MODELS = {"uniform": uniform_track, "trapezoidal": trapezoidal_track, "rigid": rigid_track,
-          "flexible": flexible_track}
+MODELS = {"uniform": uniform_track, "trapezoidal": trapezoidal_track,
+          "multipeak": multipeak_track, "rigid": rigid_track, "flexible": flexible_track}
 
 
 def sweep(case: Case, model="uniform", slip=None, sinkage=None) -> pd.DataFrame:
@@ -223,10 +225,10 @@ def _solve_profile(case: Case, model: str, slip, sinkage=None):
     s, tr = case.soil, case.track
     if model in FLAT_MODELS:
         state = MODELS[model](case, np.array([i]))
-        t, w = flat_nodes(case)
-        lc, arc, wl, p = linear_nodes(case, state["centre_of_pressure"], t, w)
+        t, w = flat_nodes(case, model)
+        start, arc, wl, p = flat_contact_nodes(case, model, state, t, w)
         arc, wl, p = arc[0], wl[0], p[0]
-        x, horiz, theta, wp = lc.start[0] + arc, arc, np.zeros_like(arc), wl
+        x, horiz, theta, wp = start[0] + arc, arc, np.zeros_like(arc), wl
         z = bekker_sinkage(p, s.k_c, s.k_phi, s.n, tr.width)
     else:
         state, prof, p = solve_wheeled(case, np.array([i]), model, sinkage)
@@ -337,8 +339,10 @@ def contact_ends(case: Case, model: str, profile) -> pd.DataFrame:
     length through the two nodes nearest the end.  The stresses follow from
     the soil laws: Bekker's pressure at the end's sinkage (eq. 2.1) and the
     shear stress of the case's shear law there (eqs. 4.1, 4.2 or 2.11, 2.6).
-    The flat models' pressure is linear along the contact, so it is taken
-    on the same straight line (exact there, not below zero), their sinkage
+    The uniform and trapezoidal pressure is linear along the contact, so it
+    is taken on the same straight line (exact there, not below zero); the
+    multi-peak pressure is evaluated at the end (a peak under each end
+    wheel, :func:`~trackcalc.equations.pressure.multipeak_pressure`); their sinkage
     from it by eq. 2.1, and the start of their loaded part not ahead of the
     track's front end.
 
@@ -387,7 +391,12 @@ def contact_ends(case: Case, model: str, profile) -> pd.DataFrame:
             if flat:
                 if end == "start":
                     x_e = max(0.0, x_e)
-                p_e = max(0.0, _through(pn, ln, at, i, j))
+                if model == "multipeak":  # a peak under the wheel at each end
+                    p_e = float(multipeak_pressure(min(max(x_e, 0.0), tr.contact_length),
+                                                   mean_pressure(case), tr.contact_length,
+                                                   tr.road_wheels - 1))
+                else:
+                    p_e = max(0.0, _through(pn, ln, at, i, j))
                 z_e = float(bekker_sinkage(p_e, s.k_c, s.k_phi, s.n, tr.width))
             else:
                 z_e = 0.0 if at_surface[i] else max(0.0, _through(zn, ln, at, i, j))

@@ -53,6 +53,7 @@ __all__ = ["MODEL_LABELS", "TrackcalcApp", "build_app", "read_case_upload", "nod
 MODEL_LABELS = {
     "uniform": "uniform pressure",
     "trapezoidal": "dynamic trapezoid",
+    "multipeak": "multi-peak (road wheels)",
     "rigid": "rigid track (tilt)",
     "flexible": "flexible track (wheels)",
 }
@@ -105,7 +106,8 @@ def explorer_options(models) -> dict:
         ``extra`` and ``panels`` for :class:`ModelExplorer`, as notebooks 02
         to 04 use them: the flat models get the pressure panel; the rigid or
         flexible track adds the tilt and sinkage controls and the drawing of
-        the track, and the flexible one its exit-angle ratio
+        the track, and the flexible one its exit-angle ratio; the multi-peak
+        model its number of road wheels
 
     Examples
     --------
@@ -113,10 +115,13 @@ def explorer_options(models) -> dict:
     {'extra': (), 'panels': ('pressure',)}
     >>> explorer_options(["uniform", "flexible"])["extra"]
     ('exit_ratio', 'tilt', 'sinkage')
+    >>> explorer_options(["uniform", "multipeak"])["extra"]
+    ('road_wheels',)
     """
+    wheels = ("road_wheels",) if "multipeak" in models else ()
     if not any(m in WHEELED_MODELS for m in models):
-        return {"extra": (), "panels": ("pressure",)}
-    extra = (("exit_ratio",) if "flexible" in models else ()) + ("tilt", "sinkage")
+        return {"extra": wheels, "panels": ("pressure",)}
+    extra = (("exit_ratio",) if "flexible" in models else ()) + ("tilt", "sinkage") + wheels
     return {"extra": extra, "panels": ("shape", "pressure")}
 
 

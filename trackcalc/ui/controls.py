@@ -276,8 +276,8 @@ class SliderSpec:
 
     @property
     def description(self) -> str:
-        """The text beside the slider, unit in brackets."""
-        return f"{self.label} [{self.unit}]"
+        """The text beside the slider, unit in brackets (none for a count)."""
+        return f"{self.label} [{self.unit}]" if self.unit else self.label
 
     def display_value(self, case) -> float:
         """The case's value in display units (0 for an unset value, the automatic tilt)."""
@@ -385,14 +385,16 @@ def case_sliders(case) -> list:
     return out
 
 
-#: Optional sliders of the rigid and flexible tracks (``extra=``).  The tilt
-#: slider comes with a checkbox: ticked, the tilt follows from the weight
+#: Optional sliders of the rigid and flexible tracks and the multi-peak model
+#: (``extra=``).  The tilt slider comes with a checkbox: ticked, the tilt follows from the weight
 #: transfer (``[track] tilt = "auto"``).
 EXTRA_SLIDERS = (
     _slider("track", "tilt", 0.05, ".2f",
             lambda v: 0.0, lambda v: min(44.0, max(5.0, 2.0 * v))),
     _slider("track", "exit_ratio", 0.01, ".2f", lambda v: 0.0, lambda v: 1.0),
     _slider("track", "okello_C", 0.01, ".2f", lambda v: 0.0, lambda v: 1.0),
+    # the multi-peak model's road wheels: a whole number, case_from_sliders passes an int
+    _slider("track", "road_wheels", 1.0, ".0f", lambda v: 2.0, lambda v: max(12.0, 2.0 * v)),
 )
 
 #: Optional toggle buttons (``extra=``).

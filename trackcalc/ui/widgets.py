@@ -126,7 +126,7 @@ class ModelExplorer(Explorer):
     extra : sequence of str, optional
         optional controls from :data:`EXTRA_CONTROLS`: ``"tilt"`` (a slider
         and an "auto (weight transfer)" checkbox, ``[track] tilt``),
-        ``"exit_ratio"``, ``"okello_C"`` (sliders), ``"sinkage"``,
+        ``"exit_ratio"``, ``"okello_C"``, ``"road_wheels"`` (sliders), ``"sinkage"``,
         ``"exit_rule"`` (toggle buttons) [-]
     panels : sequence of str, optional
         panels below the performance curves, from :data:`PANELS`:
@@ -415,7 +415,10 @@ class ModelExplorer(Explorer):
                 continue
             c = self.controls[spec.name]
             if c.moved:
-                changes[f"{spec.table}__{spec.key}"] = to_si(c.value, spec.to_si)
+                value = to_si(c.value, spec.to_si)
+                if parameter(spec.table, spec.key).kind == "int":  # road_wheels: a count
+                    value = int(round(value))
+                changes[f"{spec.table}__{spec.key}"] = value
         if self.tilt_auto is not None:
             base = self.base_case.track.tilt
             tilt = self._tilt_setting()

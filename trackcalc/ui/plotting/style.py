@@ -17,7 +17,8 @@ __all__ = ["MODEL_COLOURS", "model_colour", "model_colours", "model_linestyle", 
 SLIP_LABEL = "Slip $i$ [%]"
 
 #: matplotlib line style of each DrawingML dash of :data:`trackcalc.core.styles.MODEL_DASHES`.
-_MPL_DASHES = {"solid": "-", "dash": "--", "lgDashDot": "-.", "sysDot": ":"}
+_MPL_DASHES = {"solid": "-", "dash": "--", "lgDashDot": "-.", "sysDot": ":",
+               "sysDash": (0, (3, 1))}
 
 
 def model_colour(model: str, index: int = 0) -> str:
