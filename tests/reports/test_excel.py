@@ -31,7 +31,7 @@ from trackcalc.models.case import make_run
 from trackcalc.reports import workbook
 from trackcalc.reports.workbook.cells import wrapped_lines
 
-ALL = list(trackcalc.MODELS)
+ALL = list(trackcalc.default_case().run.models)  # the default book's; multipeak: test_multipeak_workbook.py
 
 
 def same_case(a, b):
@@ -171,7 +171,8 @@ def test_data_validation_of_every_checked_input(saved):
             assert dv.type == "list"
             assert dv.formula1.strip('"').split(",") == list(p.choices)
         elif p.kind == "int":
-            assert (dv.type, dv.operator, dv.formula1) == ("whole", "greaterThanOrEqual", "1")
+                assert (dv.type, dv.operator, dv.formula1) == ("whole", "greaterThanOrEqual",
+                                                               f"{p.lo:g}"), key
         else:
             assert dv.type == "custom", key
             f = dv.formula1

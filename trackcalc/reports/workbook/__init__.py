@@ -159,7 +159,7 @@ def build_workbook(case: Case, models=None, slip=None, node_slip=0.2, sinkage=No
         _write_not_computed(wb.create_sheet(SHEET_TITLES["uniform"]), failed["uniform"])
     book = Book(wb, w.checks, w.tolerances)
     if node_slip is not None:
-        for m in ("trapezoidal", "rigid", "flexible"):
+        for m in ("trapezoidal", "multipeak", "rigid", "flexible"):
             if m in frames:
                 ws_n = wb.create_sheet(SHEET_TITLES[m])
                 try:

@@ -31,6 +31,7 @@ __all__ = [
     "xl_trapezoid_weight", "xl_trapezoid_sum", "xl_force_centre", "xl_linear_pressure",
     "xl_centre_of_pressure", "xl_loaded_length", "xl_loaded_start", "xl_start_pressure",
     "xl_end_pressure", "xl_tilt", "xl_load_centre", "xl_display_value",
+    "xl_multipeak_pressure", "xl_multipeak_deficit",
 ]
 
 
@@ -191,6 +192,19 @@ def xl_force_centre(origin, moment, force):
 def xl_linear_pressure(start, end, fraction):
     """Pressure along a straight-line distribution, p_1 + (p_2 - p_1) t (eq. 4.2)."""
     return f"{start}+(({end}-{start})*{fraction})"
+
+
+def xl_multipeak_pressure(mean, spacings, fraction):
+    """Wong's multi-peak pressure p̄ [1 + cos(2 N π t)], t = x/L (the multipeak model)."""
+    return f"{mean}*(1+COS(2*PI()*{spacings}*{fraction}))"
+
+
+def xl_multipeak_deficit(load, tan_angle, x, spacings):
+    """What the peaks take from the uniform thrust, W_t tan δ x (1 - e^-x)/(x² + 4N²π²).
+
+    x = i L/K; the multi-peak thrust is the uniform one less this.
+    """
+    return f"({load}*{tan_angle}*{x}*(1-EXP(-{x})))/(({x}^2)+(4*({spacings}^2)*(PI()^2)))"
 
 
 def xl_centre_of_pressure(length, cg_ahead, drawbar_pull, hitch_height, load):

@@ -1,4 +1,4 @@
-"""The Trapezoidal, Rigid and Flexible sheets: one model node by node at one slip.
+"""The Trapezoidal, Multipeak, Rigid and Flexible sheets: one model node by node at one slip.
 
 :func:`write_node_sheet` writes, as the thesis spreadsheet worked, the
 solver's values that a sheet cannot reproduce (the weight-transfer fixed
@@ -16,6 +16,7 @@ import math
 
 import numpy as np
 
+from ...equations.contact import multipeak_thrust
 from ...equations.drive import friction_drive_limit
 from ...equations.geometry import tilt_angle
 from ...equations.pressure import uniform_pressure
@@ -42,11 +43,16 @@ from .formulas import (
     xl_compaction_resistance,
     xl_end_pressure,
     xl_friction_drive_limit,
+    xl_friction_limit,
     xl_linear_pressure,
     xl_loaded_length,
     xl_loaded_start,
+    xl_multipeak_deficit,
+    xl_multipeak_pressure,
     xl_resistance_component,
     xl_shear_displacement,
+    xl_shear_factor,
+    xl_shear_length_ratio,
     xl_shear_stress,
     xl_start_pressure,
     xl_tan_deg,
@@ -62,6 +68,8 @@ from .nodes import (
     NODE_INTERVALS,
     Nodes,
     fixed_point,
+    multipeak_intervals,
+    multipeak_sheet_nodes,
     node_forces,
     trapezoidal_nodes,
     wheeled_nodes,
@@ -76,10 +84,15 @@ PRINT_NODES = 60
 
 #: The name of each model's sheet.
 SHEET_TITLES = {"uniform": "Uniform", "trapezoidal": "Trapezoidal", "rigid": "Rigid",
-                 "flexible": "Flexible"}
+                 "flexible": "Flexible", "multipeak": "Multipeak"}
 
 
-_PREFIX = {"uniform": "uf", "trapezoidal": "tz", "rigid": "rg", "flexible": "fx"}
+_PREFIX = {"uniform": "uf", "trapezoidal": "tz", "rigid": "rg", "flexible": "fx",
+           "multipeak": "mp"}
+
+#: The node sheets on a flat contact, whose table computes the pressure from the fraction
+#: t of the loaded length (column O).
+_FLAT_SHEETS = ("trapezoidal", "multipeak")
 
 
 def _write_kv_block(w: Writer, ws, row, title, items, with_tc=False):
@@ -133,8 +146,13 @@ _NODE_COLS = ("node", "segment", "x position [m]", "arc length from first contac
               "resistance per unit length b p sin(theta) [N/m]")
 
 
-def _write_node_table(w: Writer, ws, row, case, nodes: Nodes, comp, pre, slip_name, trapezoid):
-    """The node table; returns the (first, last) data rows."""
+def _write_node_table(w: Writer, ws, row, case, nodes: Nodes, comp, pre, slip_name, trapezoid,
+                      multipeak=False):
+    """The node table; returns the (first, last) data rows.
+
+    ``trapezoid``: a flat contact, positions from the fraction t of the loaded
+    length; its pressure the straight line, or with ``multipeak`` Wong's cosine.
+    """
     from openpyxl.styles import Alignment
 
     for j, h in enumerate(_NODE_COLS, start=1):
@@ -165,8 +183,9 @@ def _write_node_table(w: Writer, ws, row, case, nodes: Nodes, comp, pre, slip_na
             w.formula(ws, r, 4, f"={pre}_Lc*O{r}", chk("l", nodes.l[k]), fmt="0.000000")
             w.formula(ws, r, 3, f"={pre}_start+D{r}", chk("x", nodes.xpos[k]), fmt="0.000000")
             w.formula(ws, r, 5, f"=D{r}", chk("l", nodes.xc[k]), fmt="0.000000")
-            w.formula(ws, r, 8, xl_linear_pressure(f"{pre}_p1", f"{pre}_p2", f"O{r}"),
-                      chk("p", nodes.p[k]), fmt="#,##0.000")
+            pf = (xl_multipeak_pressure(f"{pre}_pbar", f"{pre}_N", f"O{r}") if multipeak
+                  else xl_linear_pressure(f"{pre}_p1", f"{pre}_p2", f"O{r}"))
+            w.formula(ws, r, 8, pf, chk("p", nodes.p[k]), fmt="#,##0.000")
             w.formula(ws, r, 6, xl_bekker_sinkage(f"H{r}", f"{pre}_k", "in_n"),
                       chk("z", nodes.z[k]), fmt="0.000000")
             w.value(ws, r, 7, 0.0, fmt="0.000000", style=solver)
@@ -217,12 +236,14 @@ _NODE_SHEET_TITLES = {
               "(eqs. 2.1, 4.2, 4.10–4.12, 4.25, 4.29–4.35; section 4.4.2)"),
     "flexible": ("Flexible track on its wheels — node by node at slip i = {slip:g} "
                  "(eqs. 2.1, 4.2, 4.13–4.28, 4.31–4.35; section 4.4.3)"),
+    "multipeak": ("Multi-peak pressure under road wheels (Wong) — node by node at slip "
+                  "i = {slip:g} (eqs. 2.1, 4.2, 4.9, 4.30, 4.32–4.35; docs/model.md)"),
 }
 
 
-def _node_sheet_title(w: Writer, ws, model, slip):
+def _node_sheet_title(w: Writer, ws, model, slip, intervals=None):
     """Title, subtitle and the status cell of a node sheet."""
-    N = NODE_INTERVALS[model]
+    N = NODE_INTERVALS[model] if intervals is None else intervals
     w.title(ws, _NODE_SHEET_TITLES[model].format(slip=slip),
             f"Grey cells are trackcalc's solver values at this slip; every other number is a "
             f"formula. Totals are trapezoid-rule sums over the nodes ({N} equal intervals per "
@@ -318,6 +339,56 @@ def _trapezoidal_items(case, pre, row, geo):
     return [], derived, {}
 
 
+def _multipeak_items(case, pre, row, geo):
+    """The multi-peak sheet's pressure, peak sinkage, compaction and closed-form thrust."""
+    s, tr, law = case.soil, case.track, case.shear_law
+    Wt = case.track_load
+    L, b = tr.contact_length, tr.width
+    N = tr.road_wheels - 1
+    pbar = geo["pbar"]
+    zmax = float(bekker_sinkage(2.0 * pbar, s.k_c, s.k_phi, s.n, b))
+    Re = float(compaction_resistance(zmax, s.k_c, s.k_phi, s.n, b))
+    slip = float(row["slip"])
+    x = slip * L / s.K
+    Fcf = float(multipeak_thrust(slip, Wt, L, b, law.cohesion, law.angle, s.K, N))
+    limit = xl_friction_limit("in_width", "in_contact_length", "shear_cohesion", f"{pre}_Wt",
+                              "shear_angle")
+    factor = xl_shear_factor(f"{pre}_lam")
+    deficit = xl_multipeak_deficit(f"{pre}_Wt", f"{pre}_tand", f"{pre}_lam", f"{pre}_N")
+    derived = [
+        dict(label="mean pressure", symbol="p̄", unit="Pa", name=f"{pre}_pbar",
+             formula=xl_uniform_pressure(f"{pre}_Wt", "in_width", "in_contact_length"),
+             check=Check(pbar), note="W_t/(bL): the mean of p̄ [1 + cos(2Nπx/L)]"),
+        dict(label="road-wheel spacings", symbol="N", unit="-", name=f"{pre}_N",
+             formula="=in_road_wheels-1", check=Check(float(N)),
+             note="road_wheels - 1: peaks at both ends and every L/N"),
+        dict(label="loaded length (the whole contact)", symbol="L_c", unit="m",
+             name=f"{pre}_Lc", formula="=in_contact_length", check=Check(L)),
+        dict(label="start of the contact", symbol="x_0", unit="m", name=f"{pre}_start",
+             formula="=0*in_contact_length", check=Check(0.0, atol=1e-15)),
+        dict(label="peak pressure, under each road wheel", symbol="p_max", unit="Pa",
+             name=f"{pre}_pmax", formula=f"=2*{pre}_pbar", check=Check(2.0 * pbar),
+             note="2 p̄"),
+        dict(label="peak sinkage", symbol="z_max", unit="m", name=f"{pre}_zmax",
+             formula=xl_bekker_sinkage(f"{pre}_pmax", f"{pre}_k", "in_n"),
+             check=Check(zmax), note="eq. 2.1 at the peak pressure (the deepest rut)"),
+        dict(label="compaction resistance at the peak sinkage", symbol="R_c", unit="N",
+             name=f"{pre}_Rc",
+             formula=xl_compaction_resistance(f"{pre}_zmax", f"{pre}_k", "in_n", "in_width"),
+             check=Check(Re, atol=1e-12 * Wt),
+             note="eq. 4.30 at z_max (as for the flat models)"),
+        dict(label="i L/K", symbol="λ", unit="-", name=f"{pre}_lam",
+             formula="=" + xl_shear_length_ratio(f"{pre}_slip", "in_contact_length", "in_K"),
+             check=Check(x), note="the argument of the closed form"),
+        dict(label="soil thrust in closed form", symbol="F_s", unit="N", name=f"{pre}_Fcf",
+             formula=f"=(({limit})*({factor}))-({deficit})",
+             check=Check(Fcf, atol=1e-12 * Wt),
+             note="the uniform thrust less W_t tan δ λ(1 - e^-λ)/(λ² + 4N²π²); the node "
+                  "table's sum below agrees to its stated tolerance"),
+    ]
+    return [], derived, {}
+
+
 def _rigid_items(case, pre, row, geo):
     """The rigid sheet's sinkages and first contact, its tilt and the compaction to z_f."""
     s, tr = case.soil, case.track
@@ -384,7 +455,7 @@ def _flexible_items(case, pre, row, geo):
 #: The model-specific blocks of a node sheet: (solver values, derived formulas, extra
 #: inputs of the totals) from (case, prefix, sweep row, node geometry).
 _MODEL_ITEMS = {"trapezoidal": _trapezoidal_items, "rigid": _rigid_items,
-                "flexible": _flexible_items}
+                "flexible": _flexible_items, "multipeak": _multipeak_items}
 
 
 def write_node_sheet(w: Writer, ws, case: Case, model: str, slip: float, sinkage):
@@ -394,15 +465,20 @@ def write_node_sheet(w: Writer, ws, case: Case, model: str, slip: float, sinkage
     pre = _PREFIX[model]
     if model == "trapezoidal":
         row, nodes, geo = trapezoidal_nodes(case, slip, sinkage)
+    elif model == "multipeak":
+        row, nodes, geo = multipeak_sheet_nodes(case, slip, sinkage)
     else:
         row, nodes, geo = wheeled_nodes(case, model, slip, sinkage)
     comp = node_forces(case, nodes, slip)
-    _node_sheet_title(w, ws, model, slip)
+    _node_sheet_title(w, ws, model, slip,
+                      multipeak_intervals(case) if model == "multipeak" else None)
     solver, derived = _common_items(case, pre, slip, fixed_point(row, case.vehicle.tracks))
+    if model == "multipeak":
+        solver[1]["label"] = "drawbar pull per track (no weight transfer: wheels fix the peaks)"
     more_solver, more_derived, extra = _MODEL_ITEMS[model](case, pre, row, geo)
     solver += more_solver
     derived += more_derived
-    if model != "trapezoidal":
+    if model not in _FLAT_SHEETS:
         solver.insert(2, dict(label="sinkage mode", symbol="", unit="",
                               value=case.track.sinkage,
                               note="equilibrium: force and moment balance; chapter: eqs. "
@@ -415,7 +491,7 @@ def write_node_sheet(w: Writer, ws, case: Case, model: str, slip: float, sinkage
     ws.cell(row=r, column=1,
             value="Nodes along the track, front to rear (one row per node)").font = bold()
     first, last = _write_node_table(w, ws, r + 1, case, nodes, comp, pre, f"{pre}_slip",
-                                    model == "trapezoidal")
+                                    model in _FLAT_SHEETS, model == "multipeak")
     for key, col in (("w", "K"), ("fs", "L"), ("fv", "M"), ("fr", "N"), ("x", "E")):
         w.range_name(f"{pre}_nodes_{key}", ws, col, first, last)
     ws.column_dimensions["A"].width = 40
@@ -430,7 +506,7 @@ def write_node_sheet(w: Writer, ws, case: Case, model: str, slip: float, sinkage
                 f"{last - first + 1} nodes (the print area); the totals sum every node. To print "
                 "the whole table, clear or extend the print area.")
     ws["A4"].font = Font(italic=True)
-    width = 15 if model == "trapezoidal" else 14
+    width = 15 if model in _FLAT_SHEETS else 14
     page_setup(ws, f"A1:{column_letter(width)}{first + shown - 1}", row_breaks=[r - 1])
     w.tolerances[ws.title] = tol
     return tol

@@ -56,7 +56,7 @@ def _resistance_items(q: SheetSums, model, pre, Rc):
     """
     Wt, tol, est = q.Wt, q.tol, q.est
     items = []
-    if model == "trapezoidal":
+    if model in ("trapezoidal", "multipeak"):
         Re_sh, Re_formula = q.Re_tc, f"={pre}_Rc"
         Re_chk = Check(q.Re_tc, atol=1e-12 * Wt)
         Re_note = "eq. 4.30 at the peak sinkage (D5), closed form"
@@ -159,7 +159,8 @@ def _performance_items(case, q: SheetSums, model, pre, row, Re_sh):
              check=Check(q.V_tc - Wt, rtol=0, atol=tol, exact=q.V_sh - Wt, scale=Wt),
              note=("0 in equilibrium (4.10/4.22); in the chapter sinkage mode the sinkages "
                    "come from 4.19/4.20 and the residual is reported")
-             if model != "trapezoidal" else "0: the pressure carries the load"),
+             if model not in ("trapezoidal", "multipeak")
+             else "0: the pressure carries the load"),
         dict(label="weight-transfer residual F - F(solver)", symbol="", unit="N",
              formula=f"={pre}_Fh-{pre}_Fsolve", tc=Fh_tc - q.F_fix,
              check=Check(Fh_tc - q.F_fix, rtol=0, atol=2 * tol, exact=Fh_sh - q.F_fix,
@@ -194,7 +195,7 @@ def totals_items(case, model, pre, nodes, comp, row, extra_resistance):
     resistance, Re_sh = _resistance_items(q, model, pre, extra_resistance.get("compaction"))
     items += resistance
     items += _performance_items(case, q, model, pre, row, Re_sh)
-    if model != "trapezoidal":
+    if model not in ("trapezoidal", "multipeak"):
         load_centre, residual = _moment_items(case, q, model, pre, row)
         items.insert(-2, load_centre)  # before the vertical and weight-transfer residuals
         items.append(residual)

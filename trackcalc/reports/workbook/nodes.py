@@ -17,19 +17,30 @@ import numpy as np
 
 from ...equations.contact import shear_displacement, stress_components
 from ...equations.geometry import tilt_angle
-from ...equations.pressure import linear_contact, trapezoid_pressure
+from ...equations.pressure import (
+    linear_contact,
+    multipeak_pressure,
+    trapezoid_pressure,
+    uniform_pressure,
+)
 from ...equations.profiles import flexible_profile, rigid_profile
 from ...equations.soil import bekker_pressure, bekker_sinkage, shear_stress_development
 from ...models.case import Case
 from ...models.sweep import sweep
 
 __all__ = ["NODE_INTERVALS", "Nodes", "node_forces", "fixed_point", "trapezoidal_nodes",
-           "wheeled_nodes", "SheetSums", "sheet_sums"]
+           "multipeak_sheet_nodes", "multipeak_intervals", "wheeled_nodes", "SheetSums",
+           "sheet_sums"]
 
 
 #: Equal intervals of the trapezoid rule per contact interval of a node sheet
 #: (the flexible track has up to four: front arc, two span pieces, rear arc).
-NODE_INTERVALS = {"trapezoidal": 400, "rigid": 400, "flexible": 200}
+NODE_INTERVALS = {"trapezoidal": 400, "multipeak": 400, "rigid": 400, "flexible": 200}
+
+
+def multipeak_intervals(case) -> int:
+    """Intervals of the Multipeak sheet: 400, and at least 200 per road-wheel spacing."""
+    return max(NODE_INTERVALS["multipeak"], 200 * (int(case.track.road_wheels) - 1))
 
 
 def _uniform_rule(N):
@@ -130,6 +141,22 @@ def trapezoidal_nodes(case, slip, sinkage):
     nodes = Nodes(seg=["loaded part"] * t.size, chunk=np.zeros(t.size, dtype=int), l=ll,
                    xc=ll, xpos=start + ll, z=z, theta=np.zeros(t.size), p=p, t=t)
     return row, nodes, dict(xcp=xcp, start=start, Lc=Lc, p1=p1, p2=p2)
+
+
+def multipeak_sheet_nodes(case, slip, sinkage):
+    """The multi-peak model's sweep row at ``slip`` and its equally spaced nodes over [0, L]."""
+    row = _sweep_row(case, "multipeak", slip, sinkage)
+    tr = case.track
+    L = tr.contact_length
+    t = np.linspace(0.0, 1.0, multipeak_intervals(case) + 1)
+    ll = L * t
+    pbar = float(uniform_pressure(case.track_load, tr.width, L))
+    p = multipeak_pressure(ll, pbar, L, tr.road_wheels - 1)
+    z = bekker_sinkage(p, case.soil.k_c, case.soil.k_phi, case.soil.n, tr.width)
+    nodes = Nodes(seg=["contact, road wheels at the peaks"] * t.size,
+                  chunk=np.zeros(t.size, dtype=int), l=ll, xc=ll, xpos=ll, z=z,
+                  theta=np.zeros(t.size), p=p, t=t)
+    return row, nodes, dict(xcp=0.5 * L, start=0.0, Lc=L, pbar=pbar)
 
 
 def wheeled_nodes(case, model, slip, sinkage):

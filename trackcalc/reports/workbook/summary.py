@@ -227,6 +227,9 @@ _SHEET_DOC = {
                     "slip; the fixed point F a solver value",
                     "4.2, 4.4–4.6 with D6/D7, 4.7 (= 4.25), 4.9 (trapezoid rule), 4.30 (D5), "
                     "4.32–4.35"),
+    "Multipeak": ("Wong's multi-peak pressure under road_wheels road wheels, node by node "
+                  "at the node slip, beside its closed-form thrust",
+                  "2.1, 4.2, 4.9 (trapezoid rule and closed form), 4.30 at 2p̄, 4.32–4.35"),
     "Rigid": ("tilted rigid plate, node by node; sinkages and F solver values",
               "2.1, 4.2, 4.10–4.12 (D12), 4.17, 4.25, compaction to z_f, 4.32–4.35"),
     "Flexible": ("flexible track on its wheels, node by node; sinkages, angles, span radius "
