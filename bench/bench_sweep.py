@@ -13,6 +13,10 @@ the thrust with ``scipy.integrate.quad``.
 
 Uniform model.  trackcalc's sweep against ``quad`` of the thrust at each slip.
 
+Multi-peak model (``--road-wheels``, default 2: the default case's).  trackcalc's
+sweep against ``quad`` of the thrust under p̄[1 + cos(2Nπx/L)] at each slip
+(breakpoints at the half periods), the compaction at the peak pressure 2p̄.
+
 Both references are written here from MODEL-NOTES (weight transfer, the
 straight-line / triangular pressure, eq. 4.2 friction, the compaction of the
 largest pressure, the drive limit and the 3 % internal loss); they take only
@@ -34,7 +38,13 @@ from scipy.integrate import quad
 from scipy.optimize import brentq
 
 import trackcalc
-from trackcalc.models import flexible_track, rigid_track, trapezoidal_track, uniform_track
+from trackcalc.models import (
+    flexible_track,
+    multipeak_track,
+    rigid_track,
+    trapezoidal_track,
+    uniform_track,
+)
 
 # --------------------------------------------------------------------------- reference
 
@@ -52,6 +62,7 @@ class Reference:
         self.alpha = v.drawbar_height / self.Wt  # m of x_cp per N of pull per track
         self.limit = tr.pretension * math.expm1(tr.drive_friction * math.radians(tr.wrap_angle))
         self.loss = tr.internal_loss
+        self.N = tr.road_wheels - 1
         self.evaluations = 0
 
     def line(self, x_cp):
@@ -103,6 +114,22 @@ class Reference:
     def uniform(self, slip):
         return self.state(slip, 0.5 * self.L)
 
+    def multipeak(self, slip):
+        """Drawbar pull per track under Wong's cosine: quad of the thrust, compaction at 2p̄."""
+        L, N, pbar = self.L, self.N, self.Wt / (self.b * self.L)
+        thrust = 0.0
+        if slip > 0.0:
+            def tau(s):
+                p = pbar * (1.0 + math.cos(2.0 * N * math.pi * s / L))
+                return (self.c_a + p * self.tan_d) * -math.expm1(-slip * s / self.K)
+
+            thrust = self.b * quad(tau, 0.0, L, limit=400,
+                                   points=[k * L / (2 * N) for k in range(1, 2 * N)])[0]
+        z = (2.0 * pbar / self.k) ** (1.0 / self.n)
+        Rc = self.b * self.k * z ** (self.n + 1) / (self.n + 1)
+        Ft = min(thrust, self.limit)
+        return Ft - Rc - self.loss * Ft
+
 
 # ----------------------------------------------------------------------------- timing
 
@@ -143,6 +170,8 @@ def main(argv=None):
     ap.add_argument("--ref-repeats", type=int, default=7)
     ap.add_argument("--K", type=float, default=None,
                     help="override the soil's deformation modulus K [m] (default case: 0.025)")
+    ap.add_argument("--road-wheels", type=int, default=None,
+                    help="road wheels of the multipeak sweep (default: the case's, 2)")
     ap.add_argument("--profile", action="store_true",
                     help="profile the trackcalc trapezoidal sweep with cProfile")
     args = ap.parse_args(argv)
@@ -150,6 +179,8 @@ def main(argv=None):
     case = trackcalc.default_case()
     if args.K is not None:
         case = case.replace(soil__K=args.K)
+    if args.road_wheels is not None:
+        case = case.replace(track__road_wheels=args.road_wheels)
     slips = np.linspace(case.run.slip_start, case.run.slip_stop, args.slips)
     nt = case.vehicle.tracks
     ref = Reference(case)
@@ -181,6 +212,17 @@ def main(argv=None):
             args.ref_repeats)
     t_model, _ = best_of(lambda: uniform_track(case, slips), args.repeats)
     print(f"  uniform_track() alone: {t_model * 1e3:.2f} ms")
+
+    def pkg_multi():
+        return trackcalc.sweep(case, "multipeak", slips)["drawbar_pull_N"].to_numpy()
+
+    def ref_multi():
+        return nt * np.array([ref.multipeak(float(i)) for i in slips])
+
+    compare(f"multipeak sweep (sweep(), {case.track.road_wheels} road wheels)", pkg_multi,
+            ref_multi, slips, args.repeats, args.ref_repeats)
+    t_model, _ = best_of(lambda: multipeak_track(case, slips), args.repeats)
+    print(f"  multipeak_track() alone: {t_model * 1e3:.2f} ms")
     verdict = "met" if speed >= 50 and err <= 1e-6 else "NOT met"
     print(f"goal >= 50x and <= 1e-6: trapezoidal {verdict} ({speed:.1f}x, {err:.1e})")
 

@@ -31,7 +31,8 @@ from trackcalc.models.case import make_run
 from trackcalc.reports import workbook
 from trackcalc.reports.workbook.cells import wrapped_lines
 
-ALL = list(trackcalc.default_case().run.models)  # the default book's; multipeak: test_multipeak_workbook.py
+# the models of the default book (multipeak has its own: test_multipeak_workbook.py)
+ALL = list(trackcalc.default_case().run.models)
 
 
 def same_case(a, b):
