@@ -68,7 +68,8 @@ def test_the_widget_tree(app):
     assert app.tabs.children[0].children == (app.explorer.widget,)
     assert app.upload.accept == ".toml,.xlsx" and not app.upload.multiple
     assert {m: b.value for m, b in app.model_boxes.items()} == {
-        "uniform": True, "trapezoidal": True, "rigid": False, "flexible": False}
+        "uniform": True, "trapezoidal": True, "multipeak": False, "rigid": False,
+        "flexible": False}
     assert app.explorer.models == list(FLAT)
     assert "&lt;built-in default&gt;" in app.case_label.value
     assert "c_a = 2.69 kPa" in app.case_text.value
@@ -99,9 +100,9 @@ def _all_widgets(root):
 
 
 def test_wheeled_models_bring_their_controls():
-    a = build_app()  # the default case computes all four models
+    a = build_app()  # the default case computes its four models (multipeak is not asked)
     try:
-        assert a.explorer.models == list(trackcalc.MODELS)
+        assert a.explorer.models == list(trackcalc.default_case().run.models)
         assert {"tilt", "exit_ratio"} <= set(a.explorer.sliders)
         assert "sinkage" in a.explorer.choices
         assert a.explorer.shape_artists is not None
@@ -163,7 +164,8 @@ def test_upload_a_toml_case(app):
     assert app.message.value == "Opened my case.toml."
     assert app.case.origin == "my case.toml" and app.explorer.case.soil.c_a == 1500.0
     assert app.explorer.sliders["c_a"].value == pytest.approx(1.5)
-    assert all(b.value for b in app.model_boxes.values())  # the file's own [run] models
+    # the file's own [run] models
+    assert [m for m, b in app.model_boxes.items() if b.value] == list(app.case.run.models)
     assert app.upload.value == ()  # ready for the same file again
     assert "my case.toml" in app.case_label.value
 

@@ -732,8 +732,8 @@ def build_app(case=None) -> TrackcalcApp:
     >>> import matplotlib
     >>> matplotlib.use("Agg")
     >>> app = build_app()
-    >>> [box.value for box in app.model_boxes.values()]
-    [True, True, True, True]
+    >>> [m for m, box in app.model_boxes.items() if box.value]  # the case's [run] models
+    ['uniform', 'trapezoidal', 'rigid', 'flexible']
     >>> app.explorer.close()
     """
     return TrackcalcApp(case)
