@@ -58,7 +58,8 @@ def sweep(case: Case, model="uniform", slip=None, sinkage=None) -> pd.DataFrame:
     case : Case
         the calculation case
     model : str or sequence of str
-        ``"uniform"``, ``"trapezoidal"`` or several of them
+        ``"uniform"``, ``"trapezoidal"``, ``"multipeak"``, ``"rigid"``,
+        ``"flexible"`` or several of them
     slip : array_like, optional
         slips in [0, 1]; default the case's ``[run] slip`` [-]
     sinkage : {"equilibrium", "chapter"}, optional
