@@ -16,6 +16,7 @@ import math
 
 import numpy as np
 
+from ...core.parameters import FLAT_MODELS
 from ...equations.contact import multipeak_thrust
 from ...equations.drive import friction_drive_limit
 from ...equations.geometry import tilt_angle
@@ -91,8 +92,8 @@ _PREFIX = {"uniform": "uf", "trapezoidal": "tz", "rigid": "rg", "flexible": "fx"
            "multipeak": "mp"}
 
 #: The node sheets on a flat contact, whose table computes the pressure from the fraction
-#: t of the loaded length (column O).
-_FLAT_SHEETS = ("trapezoidal", "multipeak")
+#: t of the loaded length (column O): the flat models but the uniform one (its own sheet).
+_FLAT_SHEETS = tuple(m for m in FLAT_MODELS if m != "uniform")
 
 
 def _write_kv_block(w: Writer, ws, row, title, items, with_tc=False):
