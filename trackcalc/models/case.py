@@ -78,6 +78,7 @@ class Track:
     exit_rule: str = "ratio"
     exit_ratio: float = 1.0 / 3.0
     okello_C: float = 1.0 / 3.0
+    road_wheels: int = 2  # multipeak: wheels on the contact, front and rear included [-]
 
 
 class ShearLaw(NamedTuple):
@@ -427,7 +428,7 @@ class Case:
             ("track", ("pretension", "drive_friction", "wrap_angle", "internal_loss")),
             ("track", ("tensioner", "tight_share", "drive_friction_kinetic")),
             ("track", ("sinkage", "tilt", "exit_rule", "exit_ratio", "okello_C")),
-            ("track", ("shear", "internal_resistance_rule")),
+            ("track", ("shear", "internal_resistance_rule", "road_wheels")),
         )
 
         unc = self.uncertainty or Uncertainty()
@@ -501,7 +502,7 @@ def _replace_hint(name: str) -> str:
 
 
 #: Choices :meth:`Case.summary` shows only when the case does not take the default.
-_SHOWN_WHEN_SET = frozenset({"shear", "internal_resistance_rule", "tensioner"})
+_SHOWN_WHEN_SET = frozenset({"shear", "internal_resistance_rule", "tensioner", "road_wheels"})
 
 
 def check_case(soil: Soil, vehicle: Vehicle, track: Track) -> None:

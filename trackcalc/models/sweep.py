@@ -26,6 +26,7 @@ from ..equations.performance import (
     traction_coefficient,
     tractive_efficiency,
 )
+from ..equations.pressure import multipeak_pressure
 from ..equations.profiles import flexible_outline, rigid_outline
 from ..equations.soil import (
     bekker_pressure,
@@ -34,8 +35,15 @@ from ..equations.soil import (
 )
 from .case import MAX_SLIPS, Case
 from .drive import with_belt_slip
-from .flat import flat_nodes, linear_nodes, trapezoidal_track, uniform_track
+from .flat import (
+    flat_contact_nodes,
+    flat_nodes,
+    multipeak_track,
+    trapezoidal_track,
+    uniform_track,
+)
 from .results import DIAGNOSTIC_COLUMNS, check_slip
+from .validity import mean_pressure
 from .wheeled import flexible_track, rigid_track, solve_wheeled
 
 __all__ = ["sweep", "sweep_arguments", "contact_profile", "MODELS", "solve_model",
@@ -45,8 +53,8 @@ __all__ = ["sweep", "sweep_arguments", "contact_profile", "MODELS", "solve_model
 
 
 #: Model name -> function(case, slip) -> dict of per-track arrays.
-MODELS = {"uniform": uniform_track, "trapezoidal": trapezoidal_track, "rigid": rigid_track,
-          "flexible": flexible_track}
+MODELS = {"uniform": uniform_track, "trapezoidal": trapezoidal_track,
+          "multipeak": multipeak_track, "rigid": rigid_track, "flexible": flexible_track}
 
 
 def sweep(case: Case, model="uniform", slip=None, sinkage=None) -> pd.DataFrame:
@@ -57,7 +65,8 @@ def sweep(case: Case, model="uniform", slip=None, sinkage=None) -> pd.DataFrame:
     case : Case
         the calculation case
     model : str or sequence of str
-        ``"uniform"``, ``"trapezoidal"`` or several of them
+        ``"uniform"``, ``"trapezoidal"``, ``"multipeak"``, ``"rigid"``,
+        ``"flexible"`` or several of them
     slip : array_like, optional
         slips in [0, 1]; default the case's ``[run] slip`` [-]
     sinkage : {"equilibrium", "chapter"}, optional
@@ -238,10 +247,10 @@ def _solve_profile(case: Case, model: str, slip, sinkage=None):
     if model in FLAT_MODELS:
         state = solve_model(case, model, np.array([i]))
         i = float(state["soil_slip"][0])  # the soil's slip: the wheel's below the drive limit
-        t, w = flat_nodes(case)
-        lc, arc, wl, p = linear_nodes(case, state["centre_of_pressure"], t, w)
+        t, w = flat_nodes(case, model)
+        start, arc, wl, p = flat_contact_nodes(case, model, state, t, w)
         arc, wl, p = arc[0], wl[0], p[0]
-        x, horiz, theta, wp = lc.start[0] + arc, arc, np.zeros_like(arc), wl
+        x, horiz, theta, wp = start[0] + arc, arc, np.zeros_like(arc), wl
         z = bekker_sinkage(p, s.k_c, s.k_phi, s.n, tr.width)
     else:
         state, prof, p = solve_wheeled(case, np.array([i]), model, sinkage)
@@ -358,8 +367,10 @@ def contact_ends(case: Case, model: str, profile) -> pd.DataFrame:
     length through the two nodes nearest the end.  The stresses follow from
     the soil laws: Bekker's pressure at the end's sinkage (eq. 2.1) and the
     shear stress of the case's shear law there (eqs. 4.1, 4.2 or 2.11, 2.6).
-    The flat models' pressure is linear along the contact, so it is taken
-    on the same straight line (exact there, not below zero), their sinkage
+    The uniform and trapezoidal pressure is linear along the contact, so it
+    is taken on the same straight line (exact there, not below zero); the
+    multi-peak pressure is evaluated at the end (a peak under each end
+    wheel, :func:`~trackcalc.equations.pressure.multipeak_pressure`); their sinkage
     from it by eq. 2.1, and the start of their loaded part not ahead of the
     track's front end.
 
@@ -408,7 +419,12 @@ def contact_ends(case: Case, model: str, profile) -> pd.DataFrame:
             if flat:
                 if end == "start":
                     x_e = max(0.0, x_e)
-                p_e = max(0.0, _through(pn, ln, at, i, j))
+                if model == "multipeak":  # a peak under the wheel at each end
+                    p_e = float(multipeak_pressure(min(max(x_e, 0.0), tr.contact_length),
+                                                   mean_pressure(case), tr.contact_length,
+                                                   tr.road_wheels - 1))
+                else:
+                    p_e = max(0.0, _through(pn, ln, at, i, j))
                 z_e = float(bekker_sinkage(p_e, s.k_c, s.k_phi, s.n, tr.width))
             else:
                 z_e = 0.0 if at_surface[i] else max(0.0, _through(zn, ln, at, i, j))

@@ -53,6 +53,7 @@ __all__ = ["MODEL_LABELS", "TrackcalcApp", "build_app", "read_case_upload", "nod
 MODEL_LABELS = {
     "uniform": "uniform pressure",
     "trapezoidal": "dynamic trapezoid",
+    "multipeak": "multi-peak (road wheels)",
     "rigid": "rigid track (tilt)",
     "flexible": "flexible track (wheels)",
 }
@@ -105,8 +106,9 @@ def explorer_options(models) -> dict:
         ``extra`` and ``panels`` for :class:`ModelExplorer`, as notebooks 02
         to 04 use them: the flat models get the pressure panel; the rigid or
         flexible track adds the tilt and sinkage controls and the drawing of
-        the track, and the flexible one its exit-angle ratio; every set has
-        the drive's tensioner and tight share (notebook 07)
+        the track, and the flexible one its exit-angle ratio; the multi-peak
+        model its number of road wheels; every set has the drive's tensioner
+        and tight share (notebook 07)
 
     Examples
     --------
@@ -114,11 +116,14 @@ def explorer_options(models) -> dict:
     {'extra': ('tensioner', 'tight_share'), 'panels': ('pressure',)}
     >>> explorer_options(["uniform", "flexible"])["extra"]
     ('exit_ratio', 'tilt', 'sinkage', 'tensioner', 'tight_share')
+    >>> explorer_options(["uniform", "multipeak"])["extra"]
+    ('road_wheels', 'tensioner', 'tight_share')
     """
     drive = ("tensioner", "tight_share")
+    wheels = ("road_wheels",) if "multipeak" in models else ()
     if not any(m in WHEELED_MODELS for m in models):
-        return {"extra": drive, "panels": ("pressure",)}
-    extra = (("exit_ratio",) if "flexible" in models else ()) + ("tilt", "sinkage")
+        return {"extra": wheels + drive, "panels": ("pressure",)}
+    extra = (("exit_ratio",) if "flexible" in models else ()) + ("tilt", "sinkage") + wheels
     return {"extra": extra + drive, "panels": ("shape", "pressure")}
 
 
@@ -729,8 +734,8 @@ def build_app(case=None) -> TrackcalcApp:
     >>> import matplotlib
     >>> matplotlib.use("Agg")
     >>> app = build_app()
-    >>> [box.value for box in app.model_boxes.values()]
-    [True, True, True, True]
+    >>> [m for m, box in app.model_boxes.items() if box.value]  # the case's [run] models
+    ['uniform', 'trapezoidal', 'rigid', 'flexible']
     >>> app.explorer.close()
     """
     return TrackcalcApp(case)
