@@ -237,9 +237,13 @@ def test_a_sobol_sample_beyond_the_memory_is_refused_before_any_work(case_file, 
     assert "one at a time" not in out  # before any work
 
 
+#: The six keys a case without uncertainty varies in its soil (it varies the drive's three too)
+SOIL_KEYS = "soil.c_a,soil.delta,soil.K,soil.n,soil.k_c,soil.k_phi"
+
+
 def test_the_memory_estimate_lies_above_the_measured_peak():
-    """tracemalloc sees numpy's buffers: the peak of a Sobol study of 6 keys at one slip and
-    at five, against sobol_memory (an estimate that is meant to be at or above)."""
+    """tracemalloc sees numpy's buffers: the peak of a Sobol study of the soil's 6 keys at one
+    slip and at three, against sobol_memory (an estimate that is meant to be at or above)."""
     import tracemalloc
     import warnings
 
@@ -251,7 +255,7 @@ def test_the_memory_estimate_lies_above_the_measured_peak():
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")  # the case's correlations: not the point here
-                sobol_indices(case, model, slips, n=n)
+                sobol_indices(case, model, slips, n=n, names=SOIL_KEYS)
             peak = tracemalloc.get_traced_memory()[1]
         finally:
             tracemalloc.stop()

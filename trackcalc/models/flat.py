@@ -545,7 +545,8 @@ def flat_points_belt_slip(case: Case, model: str, slip, t, w):
     own soil slip: the root of ``F_s(i_s) = F_max`` is found for all the points
     above their limit together, by the Illinois method (regula falsi that halves
     the kept end's value), bracketed by 0 and the wheel's slip, to 1e-14 in slip,
-    on the side where the thrust reaches the limit.  No warning is given (a batch
+    on the side where the thrust reaches the limit; each step solves only the
+    points whose bracket is still open.  No warning is given (a batch
     passes none on; the case's own sweep says the stick-slip).
 
     Returns
@@ -581,12 +582,13 @@ def flat_points_belt_slip(case: Case, model: str, slip, t, w):
         column[idx] = value
         out[key] = column
 
-    def excess(s):
-        return np.asarray(flat_points(sub, model, s, t, w)[0]["soil_thrust"], dtype=float) \
-            - force
+    def excess(s, k):  # the points k of the limited ones, at soil slips s
+        part = _at(sub, k)
+        return np.asarray(flat_points(part, model, s, t, w)[0]["soil_thrust"], dtype=float) \
+            - force[k]
 
     a, b = np.zeros(il.shape), il.copy()
-    fa, fb = excess(a), capped - force
+    fa, fb = excess(a, np.arange(il.size)), capped - force
     done = fa >= 0.0  # already at zero slip (no pretension): the soil's slip is 0
     b = np.where(done, 0.0, b)
     for _ in range(200):
@@ -597,7 +599,9 @@ def flat_points_belt_slip(case: Case, model: str, slip, t, w):
             c = b - fb * (b - a) / (fb - fa)
         mid = 0.5 * (a + b)
         c = np.where(np.isfinite(c) & (c > a) & (c < b), c, mid)
-        fc = excess(np.where(active, c, b))
+        fc = fb.copy()  # only the points still open are solved again
+        k = np.flatnonzero(active)
+        fc[k] = excess(c[k], k)
         up = active & (fc >= 0.0)  # c is the new upper end; halve the kept lower end's value
         low = active & ~up
         fa = np.where(up, 0.5 * fa, np.where(low, fc, fa))
