@@ -1,6 +1,8 @@
-"""Stopping a ``trackcalc app`` server started in its own process group; counting its kernels.
+"""Starting a ``trackcalc app`` server in its own process group, stopping it; counting its kernels.
 
-Shared by ``tests/ui/test_app_browser.py``, ``tests/ui/test_appserver.py`` and
+:func:`start_server` starts the command and waits for the line with its address (the
+fixtures of ``tests/ui/test_app_browser.py``, ``tests/ui/test_appserver.py`` and
+``tests/package/test_fuzz.py``).  :func:`stop_server`, shared with
 ``bench/bench_browser.py``: SIGTERM first, so that ``trackcalc app`` stops Voilà and Voilà
 shuts its kernel down, then SIGKILL to the whole process group, so that nothing of it is
 left.  :func:`server_kernels` lists the Python kernels of such a server (Linux: ``/proc``).
@@ -9,10 +11,46 @@ left.  :func:`server_kernels` lists the Python kernels of such a server (Linux: 
 from __future__ import annotations
 
 import os
+import queue
 import signal
 import subprocess
+import threading
+import time
 
-__all__ = ["stop_server", "server_kernels"]
+__all__ = ["start_server", "stop_server", "server_kernels", "READY"]
+
+#: How ``trackcalc app`` says it is ready: this, then its address.
+READY = "trackcalc app: http://127.0.0.1:"
+
+
+def start_server(cmd: list[str], timeout: float, **popen):
+    """Start ``cmd`` (a ``trackcalc app`` command line) in a session of its own.
+
+    Its output (stdout and stderr) is read line by line into a list by a thread.  Waits
+    until the server prints its address (:data:`READY`), exits, or ``timeout`` seconds
+    pass.  Returns ``(proc, url, log)``: ``url`` the address printed, None if none was;
+    the caller stops ``proc`` with :func:`stop_server` either way.
+    """
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            stdin=subprocess.DEVNULL, start_new_session=True, **popen)
+    log: list[str] = []
+    urls: queue.Queue = queue.Queue()
+
+    def read():
+        for line in proc.stdout:
+            log.append(line)
+            if line.startswith(READY):
+                urls.put(line.split()[2])
+
+    threading.Thread(target=read, daemon=True).start()
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        try:
+            return proc, urls.get(timeout=1.0), log
+        except queue.Empty:
+            if proc.poll() is not None:
+                break
+    return proc, None, log
 
 
 def stop_server(proc: subprocess.Popen) -> None:

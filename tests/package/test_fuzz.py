@@ -41,9 +41,7 @@ import random
 import re
 import shutil
 import socket
-import subprocess
 import sys
-import threading
 import time
 import warnings
 import zipfile
@@ -864,27 +862,16 @@ def _raw(port, data, timeout=10.0):
 def app_server(tmp_path_factory):
     """``trackcalc app --no-browser --port P`` on 127.0.0.1, its log, stopped at the end."""
     pytest.importorskip("voila")
-    from app_process import stop_server  # the tests folder is on sys.path
+    from app_process import start_server, stop_server  # the tests folder is on sys.path
 
     from trackcalc.ui.appserver import free_port
 
     port = free_port()
-    proc = subprocess.Popen([sys.executable, "-m", "trackcalc.cli", "app", "--no-browser",
-                             "--port", str(port)], stdout=subprocess.PIPE,
-                            stderr=subprocess.STDOUT, text=True, stdin=subprocess.DEVNULL,
-                            start_new_session=True, cwd=tmp_path_factory.mktemp("app"))
-    log: list[str] = []
-    ready = threading.Event()
-
-    def read():
-        for line in proc.stdout:
-            log.append(line)
-            if line.startswith("trackcalc app: http://127.0.0.1:"):
-                ready.set()
-
-    threading.Thread(target=read, daemon=True).start()
+    proc, url, log = start_server([sys.executable, "-m", "trackcalc.cli", "app",
+                                   "--no-browser", "--port", str(port)], 90,
+                                  cwd=tmp_path_factory.mktemp("app"))
     try:
-        if not ready.wait(90):
+        if url is None:
             pytest.fail("the app did not start: " + "".join(log[-20:]))
         yield {"port": port, "log": log, "proc": proc}
     finally:

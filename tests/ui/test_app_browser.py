@@ -22,16 +22,13 @@ from __future__ import annotations
 
 import importlib.util
 import os
-import queue
 import shutil
-import subprocess
 import sys
-import threading
 import time
 from pathlib import Path
 
 import pytest
-from app_process import server_kernels, stop_server  # the tests folder is on sys.path
+from app_process import server_kernels, start_server, stop_server  # tests/ is on sys.path
 
 import trackcalc
 
@@ -111,29 +108,8 @@ def server(requirements, files):
     port = free_port()
     cmd = [sys.executable, "-m", "trackcalc.cli", "app", str(files["start"]), "--no-browser",
            "--port", str(port)]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                            stdin=subprocess.DEVNULL, start_new_session=True)
-    lines: queue.Queue = queue.Queue()
-    log: list[str] = []
-
-    def read():
-        for line in proc.stdout:
-            log.append(line)
-            lines.put(line)
-
-    threading.Thread(target=read, daemon=True).start()
+    proc, url, log = start_server(cmd, START_S)
     try:
-        url = None
-        deadline = time.monotonic() + START_S
-        while url is None and time.monotonic() < deadline:
-            try:
-                line = lines.get(timeout=1.0)
-            except queue.Empty:
-                if proc.poll() is not None:
-                    break
-                continue
-            if line.startswith("trackcalc app: http://127.0.0.1:"):
-                url = line.split()[2]
         assert url == f"http://127.0.0.1:{port}/", "".join(log)
         yield {"url": url, "log": log, "proc": proc}
     finally:

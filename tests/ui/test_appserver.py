@@ -15,15 +15,13 @@ import concurrent.futures
 import http.client
 import importlib.util
 import os
-import queue
 import subprocess
 import sys
 import textwrap
-import threading
 import time
 
 import pytest
-from app_process import server_kernels, stop_server  # the tests folder is on sys.path
+from app_process import server_kernels, start_server, stop_server  # tests/ is on sys.path
 
 import trackcalc
 from trackcalc import cli
@@ -193,26 +191,9 @@ def server(tmp_path_factory):
     port = free_port()
     cmd = [sys.executable, "-m", "trackcalc.cli", "app", str(case), "--no-browser",
            "--port", str(port), "--idle-timeout", str(IDLE_S), "--max-pages", str(PAGES)]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                            stdin=subprocess.DEVNULL, start_new_session=True)
-    lines: queue.Queue = queue.Queue()
-    log: list[str] = []
-
-    def read():
-        for line in proc.stdout:
-            log.append(line)
-            lines.put(line)
-
-    threading.Thread(target=read, daemon=True).start()
+    proc, url, log = start_server(cmd, START_S)
     try:
-        deadline = time.monotonic() + START_S
-        ready = False
-        while not ready and time.monotonic() < deadline and proc.poll() is None:
-            try:
-                ready = lines.get(timeout=1.0).startswith("trackcalc app: http://127.0.0.1:")
-            except queue.Empty:
-                continue
-        assert ready, "".join(log)
+        assert url is not None, "".join(log)
         yield {"port": port, "proc": proc, "log": log}
     finally:
         stop_server(proc)
